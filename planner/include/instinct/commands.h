@@ -1,0 +1,304 @@
+// The text command set (SPEC §11), inside the core so a robot can take a plan
+// over a serial line. No scanf/printf: one pass over the line, numbers parsed
+// by hand, field ranges from fields.h. A refused command changes nothing.
+#pragma once
+#include "fields.h"
+#include "planner.h"
+
+namespace instinct {
+
+// Where replies of D, S and I commands go: one call per line, no newline.
+struct Output {
+  void* context = nullptr;
+  void (*line)(void* context, const char* text, uint8_t length) = nullptr;
+};
+
+// A command split into its letters and numeric fields. group == 0 means the
+// line holds nothing to do (blank, comment only, or a names line).
+struct ParsedCommand {
+  char group = 0;
+  char letter = 0;
+  uint8_t n = 0;
+  uint16_t v[kMaxFields] = {};    // signed fields as their 16-bit pattern
+  uint16_t col[kMaxFields] = {};  // 1-based column of each field
+  uint16_t commandColumn = 0;
+};
+
+// Outcome of a command: `field` is the 1-based field at fault (0: the
+// command itself), `column` its 1-based column in the line.
+struct CommandResult {
+  Refusal refusal = Refusal::None;
+  uint8_t field = 0;
+  uint16_t column = 0;
+  bool ok() const { return refusal == Refusal::None; }
+};
+
+namespace detail {
+
+inline bool isSpace(char c) { return c == ' ' || c == '\t'; }
+inline bool isEnd(const char* s, size_t i, size_t len) {
+  return i >= len || s[i] == '\0' || s[i] == '\r' || s[i] == '\n' || (s[i] == '/' && i + 1 < len && s[i + 1] == '/');
+}
+
+// The next token of line[*at, len): its start and length (0 at the end).
+inline size_t nextToken(const char* s, size_t len, size_t& at, size_t& start) {
+  while (!isEnd(s, at, len) && isSpace(s[at])) ++at;
+  start = at;
+  while (!isEnd(s, at, len) && !isSpace(s[at])) ++at;
+  return at - start;
+}
+
+inline bool tokenIs(const char* s, size_t n, const char* word) {
+  size_t i = 0;
+  for (; i < n; ++i)
+    if (!word[i] || s[i] != word[i]) return false;
+  return word[i] == '\0';
+}
+
+// Field spec of a command, in flash; null when the letters name no command.
+inline const char* commandSpec(char group, char letter) {
+  static const char kNone[] INSTINCT_FLASH = "";
+  static const char kRI[] INSTINCT_FLASH = "nnnnnn";
+  static const char kMN[] INSTINCT_FLASH = "rbbbbbb";
+  static const char kMG[] INSTINCT_FLASH = "bbbbbb";
+  static const char kId[] INSTINCT_FLASH = "r";
+  static const char kU16[] INSTINCT_FLASH = "u";
+  switch (group) {
+    case 'R': return letter == 'C' ? kNone : letter == 'I' ? kRI : nullptr;
+    case 'M': return letter == 'N' ? kMN : letter == 'G' ? kMG : nullptr;
+    case 'D': return letter == 'N' || letter == 'C' ? kId : letter == 'H' ? kNone : nullptr;
+    case 'S': return letter == 'C' || letter == 'S' ? kNone : nullptr;
+    case 'I': return letter == 'S' ? kU16 : letter == 'R' ? kNone : nullptr;
+    default: return nullptr;
+  }
+}
+
+}  // namespace detail
+
+// The element kind an `A` command letter adds.
+inline bool kindOfLetter(char letter, Kind& k) {
+  switch (letter) {
+    case 'D': k = Kind::Drive; return true;
+    case 'C': k = Kind::Competence; return true;
+    case 'A': k = Kind::Action; return true;
+    case 'P': k = Kind::ActionPattern; return true;
+    case 'E': k = Kind::CompetenceElement; return true;
+    case 'L': k = Kind::ActionPatternElement; return true;
+    default: return false;
+  }
+}
+inline char letterOfKind(Kind k) {
+  static const char kLetters[] INSTINCT_FLASH = "APCELD";
+  return static_cast<char>(flashByte(kLetters + kindIndex(k)));
+}
+
+// Splits and range-checks one line for ID type Id. Comments (`//`), a CR LF
+// ending, a `PLAN ` prefix and names lines (PELEM, RACTION, RSENSE) are
+// handled here; a refusal names the field and its column.
+template <class Id>
+CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
+  using detail::nextToken;
+  CommandResult res;
+  pc = ParsedCommand();
+  size_t at = 0, start = 0;
+  size_t n = nextToken(s, len, at, start);
+  if (n && detail::tokenIs(s + start, n, "PLAN")) n = nextToken(s, len, at, start);
+  if (!n) return res;
+  if (detail::tokenIs(s + start, n, "PELEM") || detail::tokenIs(s + start, n, "RACTION") ||
+      detail::tokenIs(s + start, n, "RSENSE"))
+    return res;
+  pc.commandColumn = static_cast<uint16_t>(start + 1);
+  res.column = pc.commandColumn;
+  res.refusal = Refusal::UnknownCommand;
+  if (n != 1) return res;
+  const char group = s[start];
+  n = nextToken(s, len, at, start);
+  if (n != 1) return res;
+  const char letter = s[start];
+  const char* spec;
+  Kind kind;
+  if (group == 'A')
+    spec = kindOfLetter(letter, kind) ? fieldSpec(kind) : nullptr;
+  else
+    spec = detail::commandSpec(group, letter);
+  if (!spec) return res;
+  res.refusal = Refusal::None;
+  res.column = 0;
+  for (uint8_t f = 0;; ++f) {
+    const char type = static_cast<char>(flashByte(spec + f));
+    n = nextToken(s, len, at, start);
+    if (!type) {
+      if (n) res = CommandResult{Refusal::ExtraField, static_cast<uint8_t>(f + 1), static_cast<uint16_t>(start + 1)};
+      break;
+    }
+    if (!n) {
+      res = CommandResult{Refusal::MissingField, static_cast<uint8_t>(f + 1), static_cast<uint16_t>(start + 1)};
+      break;
+    }
+    const char* t = s + start;
+    size_t i = 0;
+    const bool negative = t[0] == '-';
+    if (negative) ++i;
+    int32_t v = 0;
+    if (i == n) res.refusal = Refusal::NotANumber;
+    for (; i < n; ++i) {
+      if (t[i] < '0' || t[i] > '9') {
+        res.refusal = Refusal::NotANumber;
+        break;
+      }
+      if (v < 1000000) v = v * 10 + (t[i] - '0');  // saturates far above any range
+    }
+    if (res.refusal == Refusal::None && !fieldFits<Id>(type, negative ? -v : v)) res.refusal = Refusal::OutOfRange;
+    if (res.refusal != Refusal::None) {
+      res.field = static_cast<uint8_t>(f + 1);
+      res.column = static_cast<uint16_t>(start + 1);
+      break;
+    }
+    pc.v[f] = static_cast<uint16_t>(negative ? -v : v);
+    pc.col[f] = static_cast<uint16_t>(start + 1);
+    pc.n = static_cast<uint8_t>(f + 1);
+  }
+  if (res.ok()) {
+    pc.group = group;
+    pc.letter = letter;
+  }
+  return res;
+}
+
+namespace detail {
+
+// A reply line being built, small enough for an AVR stack.
+struct LineBuffer {
+  char text[96];
+  uint8_t n = 0;
+  void put(char c) {
+    if (n < sizeof(text)) text[n++] = c;
+  }
+  void number(int32_t v) {
+    if (n && text[n - 1] != ' ') put(' ');
+    if (v < 0) {
+      put('-');
+      v = -v;
+    }
+    char digits[10];
+    uint8_t k = 0;
+    do {
+      digits[k++] = static_cast<char>('0' + v % 10);
+      v /= 10;
+    } while (v);
+    while (k) put(digits[--k]);
+  }
+  void send(const Output* out) {
+    if (out && out->line) out->line(out->context, text, n);
+  }
+};
+
+}  // namespace detail
+
+// Carries out a parsed command on a target (Planner or ImagePlanner).
+template <class Target>
+CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* out) {
+  using Id = typename Target::IdType;
+  CommandResult res;
+  auto refuse = [&](Refusal r, uint8_t field) {
+    res.refusal = r;
+    res.field = field;
+    res.column = field ? pc.col[field - 1] : pc.commandColumn;
+    return res;
+  };
+  detail::LineBuffer line;
+  Kind kind;
+  Id index;
+  switch (pc.group) {
+    case 0: return res;
+    case 'R':
+      if (t.readOnly()) return refuse(Refusal::ReadOnly, 0);
+      if (pc.letter == 'C') {
+        t.clear();
+        return res;
+      } else {
+        // R I lists AP APE C CE D A.
+        static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
+        Counts<Id> cap;
+        for (uint8_t i = 0; i < kKinds; ++i) cap.n[flashByte(kOrder + i)] = static_cast<Id>(pc.v[i]);
+        const Refusal r = t.reserve(cap);
+        return r == Refusal::None ? res : refuse(r, 0);
+      }
+    case 'A': {
+      if (t.readOnly()) return refuse(Refusal::ReadOnly, 0);
+      ElementFields e;
+      kindOfLetter(pc.letter, e.kind);
+      e.n = pc.n;
+      for (uint8_t i = 0; i < pc.n; ++i) e.f[i] = pc.v[i];
+      const Refusal r = t.add(e);
+      return r == Refusal::None ? res : refuse(r, r == Refusal::DuplicateId ? 1 : 0);
+    }
+    case 'M': {
+      uint8_t flags = 0;
+      const uint8_t first = pc.letter == 'N' ? 1 : 0;
+      for (uint8_t i = 0; i < kEvents; ++i)
+        if (pc.v[first + i]) flags = static_cast<uint8_t>(flags | (1u << i));
+      if (pc.letter == 'N' && !t.find(static_cast<Id>(pc.v[0]), kind, index)) return refuse(Refusal::NotFound, 1);
+#if INSTINCT_MONITOR
+      if (pc.letter == 'N')
+        t.setMonitorFlags(kind, index, flags);
+      else
+        t.setGlobalMonitorFlags(flags);
+#endif
+      return res;
+    }
+    case 'D':
+      if (pc.letter == 'H') {
+        line.number(t.highestId());
+      } else {
+        if (!t.find(static_cast<Id>(pc.v[0]), kind, index)) return refuse(Refusal::NotFound, 1);
+        if (pc.letter == 'N') {
+          ElementFields e;
+          t.describe(kind, index, e);
+          line.put('A');
+          line.put(' ');
+          line.put(letterOfKind(kind));
+          const char* spec = fieldSpec(kind);
+          for (uint8_t i = 0; i < e.n; ++i)
+            line.number(flashByte(spec + i) == 's' ? static_cast<int16_t>(e.f[i]) : static_cast<int32_t>(e.f[i]));
+        } else {
+          line.number(pc.v[0]);
+#if INSTINCT_COUNTERS
+          const ElementCounters c = t.counters(kind, index);
+          line.number(c.executions);
+          line.number(c.successes);
+#endif
+        }
+      }
+      line.send(out);
+      return res;
+    case 'S':
+      if (pc.letter == 'C') {
+        static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
+        for (uint8_t i = 0; i < kKinds; ++i) line.number(t.counts().n[flashByte(kOrder + i)]);
+      } else {
+        line.number(static_cast<int32_t>(t.bytesUsed()));
+      }
+      line.send(out);
+      return res;
+    default:  // 'I'
+      if (pc.letter == 'S') {
+        t.setPlanId(pc.v[0]);
+      } else {
+        line.number(t.planId());
+        line.send(out);
+      }
+      return res;
+  }
+}
+
+// Parses and carries out one command line.
+template <class Target>
+CommandResult runCommand(Target& t, const char* line, size_t len, const Output* out = nullptr) {
+  ParsedCommand pc;
+  const CommandResult r = parseCommand<typename Target::IdType>(line, len, pc);
+  if (!r.ok()) return r;
+  return executeCommand(t, pc, out);
+}
+
+}  // namespace instinct

@@ -1,0 +1,470 @@
+// The plan cycle (SPEC §3-§10) over a linked plan and its runtime state.
+//
+// Engine does not own anything: it joins a plan view, a runtime, the
+// environment callbacks and an optional monitor. It is cheap to construct and
+// keeps the per-cycle context (the running drive) in members so that the
+// recursion through competences and patterns passes only an index.
+#pragma once
+#include "runtime.h"
+
+namespace instinct {
+
+// What the planner asks of the world. Both callbacks are required.
+struct Env {
+  void* context = nullptr;
+  int16_t (*readSense)(void* context, uint16_t senseID) = nullptr;
+  Status (*executeAction)(void* context, uint16_t actionID, int16_t actionValue,
+                          bool checkForComplete) = nullptr;
+};
+
+// One monitor event (SPEC §10). For Sense, kind/id/index name the element
+// that owns the releaser, senseID and value the sense read (0 for TR/FL).
+struct MonitorEvent {
+  Event event;
+  Kind kind;
+  uint16_t id;
+  uint16_t index;
+  uint16_t senseID;
+  int16_t value;
+};
+
+struct Monitor {
+  void* context = nullptr;
+  void (*onEvent)(void* context, const MonitorEvent& e) = nullptr;
+};
+
+template <class Id, class Mem = RamMem>
+class Engine {
+ public:
+  using Traits = IdTraits<Id>;
+  using View = PlanView<Id, Mem>;
+  static constexpr Id kMax = Traits::kMax;
+
+  Engine() = default;
+  Engine(const View* plan, Runtime<Id>* rt, const Env* env, const Monitor* monitor = nullptr)
+      : plan_(plan), rt_(rt), env_(env), monitor_(monitor) {}
+
+  void attachMonitor(const Monitor* m) { monitor_ = m; }
+
+  // One plan cycle (SPEC §4). Returns the result of the drive that ran, or
+  // FAIL when no drive ran. The plan must be linked and rt reset for it.
+  Status runPlan();
+
+  // SPEC §9: advance interval and ramp timers by t units.
+  void processTimers(uint16_t t);
+
+  // SPEC §11: the host may set either priority between cycles.
+  void setDrivePriority(Id drive, Id p) { rt_->drives[drive].priority = p; }
+  void setRuntimeDrivePriority(Id drive, Id p) {
+    rt_->drives[drive].runtimePriority = p;
+    rt_->orderDirty = 1;
+  }
+
+ private:
+  const View* plan_ = nullptr;
+  Runtime<Id>* rt_ = nullptr;
+  const Env* env_ = nullptr;
+  const Monitor* monitor_ = nullptr;
+  // Context of the drive whose subtree is executing in this cycle.
+  DriveStatus driveStatus_ = DriveStatus::NotRunning;
+  uint8_t monitorOn_ = 0;
+
+  void sortDrives();
+  Status checkReleaser(uint8_t& latchByte, uint8_t latchBit, Id senseID, uint8_t cmp,
+                       int16_t value, int32_t hysteresis, Kind owner, Id ownerIndex);
+  Status execChild(Id handle);
+  Status execDrive(Id d);
+  Status execCE(Id ce);
+  Status execCompetence(Id c);
+  Status execPattern(Id p);
+  Status execAPE(Id e);
+  Status execAction(Id a);
+  Id findNextCE(Id first, Id end, uint32_t minPriority, bool notReleasedToo) const;
+
+  // Counters and events. They compile to nothing when switched off.
+  void executed(Kind k, Id i) {
+#if INSTINCT_COUNTERS
+    ++rt_->counters[kindIndex(k)][i].executions;
+#endif
+    emit(Event::Executed, k, i);
+  }
+  // Emits the event for result r (SPEC §5 step 4) and counts a success.
+  void finished(Kind k, Id i, Status r) {
+    static const uint8_t kEventOf[4] = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
+#if INSTINCT_COUNTERS
+    if (statusOf(r) == SUCCESS) ++rt_->counters[kindIndex(k)][i].successes;
+#endif
+    emit(static_cast<Event>(kEventOf[statusOf(r)]), k, i);
+  }
+  void emit(Event e, Kind k, Id i, uint16_t senseID = 0, int16_t value = 0) {
+#if INSTINCT_MONITOR
+    if (monitorOn_) emitSlow(e, k, i, senseID, value);
+#else
+    (void)e, (void)k, (void)i, (void)senseID, (void)value;
+#endif
+  }
+#if INSTINCT_MONITOR
+  void emitSlow(Event e, Kind k, Id i, uint16_t senseID, int16_t value) {
+    if (!((rt_->globalFlags | rt_->monitorFlags[kindIndex(k)][i]) & eventBit(e))) return;
+    MonitorEvent ev{e, k, plan_->idOf(k, i), i, senseID, value};
+    monitor_->onEvent(monitor_->context, ev);
+  }
+#endif
+
+  CEState ceState(Id ce) const { return static_cast<CEState>(rt_->ces[ce].flags & rtbits::kCEState); }
+  void setCEState(Id ce, CEState s) {
+    uint8_t& f = rt_->ces[ce].flags;
+    f = static_cast<uint8_t>((f & ~rtbits::kCEState) | static_cast<uint8_t>(s));
+  }
+  Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_->ce(ce)->priority)); }
+  void clearCompetence(Id first, Id end) {
+    for (Id i = first; i < end; ++i) setCEState(i, CEState::NotTested);
+  }
+  bool releases(Id ce);
+};
+
+// ---------------------------------------------------------------------------
+
+template <class Id, class Mem>
+void Engine<Id, Mem>::sortDrives() {
+  // Insertion sort: the order changes little between cycles, so this is
+  // close to one pass. Key: runtime priority descending, plan order ascending.
+  Id* order = rt_->order;
+  const DriveRt<Id>* dr = rt_->drives;
+  const Id n = plan_->n(Kind::Drive);
+  for (Id i = 1; i < n; ++i) {
+    const Id d = order[i];
+    const Id p = dr[d].runtimePriority;
+    Id j = i;
+    while (j > 0) {
+      const Id e = order[j - 1];
+      const Id q = dr[e].runtimePriority;
+      if (q > p || (q == p && e < d)) break;
+      order[j] = e;
+      --j;
+    }
+    order[j] = d;
+  }
+  rt_->orderDirty = 0;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::runPlan() {
+#if INSTINCT_MONITOR
+  monitorOn_ = monitor_ && monitor_->onEvent && (rt_->globalFlags || rt_->flaggedElements);
+#endif
+  if (rt_->orderDirty) sortDrives();
+  const Id nd = plan_->n(Kind::Drive);
+  for (Id k = 0; k < nd; ++k) {
+    const Id d = rt_->order[k];
+    DriveRt<Id>& s = rt_->drives[d];
+    if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
+    const DriveRec<Id>* rec = plan_->drive(d);
+    const DriveStatus status = static_cast<DriveStatus>(s.flags & rtbits::kDriveStatus);
+    bool pass = true;
+    if (status != DriveStatus::Running) {
+      pass = s.intervalCounter == 0;
+      if (pass) s.intervalCounter = rd<Mem>(rec->interval);  // quirk: even if the releaser fails
+    }
+    if (pass) {
+      driveStatus_ = status;
+      const int16_t h = static_cast<int16_t>(status == DriveStatus::Interrupted
+                                                 ? rd<Mem>(rec->flexHysteresis)
+                                                 : rd<Mem>(rec->hysteresis));
+      pass = checkReleaser(s.flags, rtbits::kDriveLatched, static_cast<Id>(rd<Mem>(rec->senseID)),
+                           rd<Mem>(rec->comparator), static_cast<int16_t>(rd<Mem>(rec->senseValue)),
+                           h, Kind::Drive, d) == SUCCESS;
+    }
+    if (pass) {
+      if (rt_->running && rt_->running != d + 1)
+        rt_->drives[rt_->running - 1].flags = static_cast<uint8_t>(
+            (rt_->drives[rt_->running - 1].flags & ~rtbits::kDriveStatus) |
+            static_cast<uint8_t>(DriveStatus::Interrupted));
+      const Status r = execDrive(d);
+      if (statusOf(r) == IN_PROGRESS) {
+        s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) |
+                                       static_cast<uint8_t>(DriveStatus::Running));
+        rt_->running = static_cast<Id>(d + 1);
+      } else {
+        s.flags = 0;  // NOT_RUNNING, unlatched
+        rt_->running = 0;
+        if (statusOf(r) == SUCCESS && rd<Mem>(rec->rampInterval) != 0 &&
+            s.runtimePriority != s.priority) {
+          s.runtimePriority = s.priority;
+          rt_->orderDirty = 1;
+        }
+      }
+      return r;
+    }
+    s.flags = 0;  // NOT_RUNNING, unlatched
+    if (rt_->running == d + 1) rt_->running = 0;
+  }
+  return FAIL;
+}
+
+template <class Id, class Mem>
+void Engine<Id, Mem>::processTimers(uint16_t t) {
+  const Id nd = plan_->n(Kind::Drive);
+  for (Id d = 0; d < nd; ++d) {
+    const DriveRec<Id>* rec = plan_->drive(d);
+    DriveRt<Id>& s = rt_->drives[d];
+    if (rd<Mem>(rec->interval) != 0)
+      s.intervalCounter = static_cast<uint16_t>(s.intervalCounter > t ? s.intervalCounter - t : 0);
+    const Id rampInterval = static_cast<Id>(rd<Mem>(rec->rampInterval));
+    if (rampInterval == 0) continue;
+    s.rampCounter = static_cast<Id>(s.rampCounter > t ? s.rampCounter - t : 0);
+    if (s.rampCounter != 0) continue;
+    s.rampCounter = rampInterval;
+    uint32_t p = static_cast<uint32_t>(s.runtimePriority) + rd<Mem>(rec->rampIncrement);
+    if (p > kMax) p = kMax;
+    const uint32_t urgency = rd<Mem>(rec->urgencyMultiplier);
+    if ((s.flags & rtbits::kDriveLatched) && urgency != 0) {
+      p += p * urgency / 32u;
+      if (p > kMax) p = kMax;
+    }
+    if (p != s.runtimePriority) {
+      s.runtimePriority = static_cast<Id>(p);
+      rt_->orderDirty = 1;
+    }
+  }
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::checkReleaser(uint8_t& latchByte, uint8_t latchBit, Id senseID,
+                                      uint8_t cmp, int16_t value, int32_t h, Kind owner,
+                                      Id ownerIndex) {
+  if (cmp == CMP_TR || cmp == CMP_FL) {
+    const bool tr = cmp == CMP_TR;
+    latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : (latchByte & ~latchBit));
+    emit(Event::Sense, owner, ownerIndex, senseID, 0);
+    return tr ? SUCCESS : FAIL;
+  }
+  if (driveStatus_ == DriveStatus::NotRunning) latchByte = static_cast<uint8_t>(latchByte & ~latchBit);
+  const int16_t v = env_->readSense(env_->context, senseID);
+  const bool latched = latchByte & latchBit;
+  int32_t t = value;
+  bool released = false;
+  Status r = FAIL;
+  switch (cmp) {
+    case CMP_EQ: released = v == t; break;
+    case CMP_NE: released = v != t; break;
+    case CMP_GT: released = v > (latched ? t - h : t); break;
+    case CMP_LT: released = v < (latched ? t + h : t); break;
+    default: r = ERROR; break;
+  }
+  if (released) r = SUCCESS;
+  latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : (latchByte & ~latchBit));
+  emit(Event::Sense, owner, ownerIndex, senseID, v);
+  return r;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execChild(Id h) {
+  const Id na = plan_->n(Kind::Action);
+  if (h < na) return execAction(h);
+  h = static_cast<Id>(h - na);
+  const Id np = plan_->n(Kind::ActionPattern);
+  if (h < np) return execPattern(h);
+  return execCompetence(static_cast<Id>(h - np));
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execDrive(Id d) {
+  executed(Kind::Drive, d);
+  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_->drive(d)->child)));
+  finished(Kind::Drive, d, r);
+  return r;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execAPE(Id e) {
+  executed(Kind::ActionPatternElement, e);
+  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_->ape(e)->child)));
+  finished(Kind::ActionPatternElement, e, r);
+  return r;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execCE(Id ce) {
+  executed(Kind::CompetenceElement, ce);
+  const CERec<Id>* rec = plan_->ce(ce);
+  Status r = execChild(static_cast<Id>(rd<Mem>(rec->child)));
+  CERt<Id>& s = rt_->ces[ce];
+  if (statusOf(r) == SUCCESS) {
+    s.retryCount = 0;
+  } else if (statusOf(r) == FAIL) {
+    const Id limit = static_cast<Id>(rd<Mem>(rec->retryLimit));
+    if (limit > 0 && s.retryCount < limit) {
+      ++s.retryCount;
+      r = withStatus(r, IN_PROGRESS);
+    } else {
+      s.retryCount = 0;
+    }
+  }
+  finished(Kind::CompetenceElement, ce, r);
+  return r;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execAction(Id a) {
+  executed(Kind::Action, a);
+  const ActionRec<Id>* rec = plan_->action(a);
+  uint8_t& bits = rt_->checkForComplete[a >> 3];
+  const uint8_t bit = static_cast<uint8_t>(1u << (a & 7));
+  const Status r = env_->executeAction(env_->context, rd<Mem>(rec->actionID),
+                                       static_cast<int16_t>(rd<Mem>(rec->actionValue)),
+                                       (bits & bit) != 0);
+  bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
+  finished(Kind::Action, a, r);
+  return r;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execPattern(Id p) {
+  executed(Kind::ActionPattern, p);
+  const Id end = plan_->endAPE(p);
+  Id& current = rt_->patternCurrent[p];
+  Id e;
+  if (current) {
+    e = static_cast<Id>(current - 1);
+  } else {
+    // APE states are implicit: those before `current` in the run succeeded.
+    e = plan_->firstAPE(p);
+    if (e >= end || rd<Mem>(plan_->ape(e)->order) == kMax) {  // quirk: order MAX is never found
+      finished(Kind::ActionPattern, p, ERROR);
+      return ERROR;
+    }
+  }
+  Status r = execAPE(e);
+  switch (statusOf(r)) {
+    case SUCCESS: {
+      const Id next = static_cast<Id>(e + 1);
+      if (next < end && rd<Mem>(plan_->ape(next)->order) != kMax) {
+        current = static_cast<Id>(next + 1);
+        r = withStatus(r, IN_PROGRESS);
+      } else {
+        current = 0;
+      }
+      break;
+    }
+    case IN_PROGRESS: current = static_cast<Id>(e + 1); break;
+    default: current = 0; break;
+  }
+  finished(Kind::ActionPattern, p, r);
+  return r;
+}
+
+template <class Id, class Mem>
+bool Engine<Id, Mem>::releases(Id ce) {
+  const CERec<Id>* rec = plan_->ce(ce);
+  const int32_t h = driveStatus_ == DriveStatus::Interrupted ? rd<Mem>(rec->flexHysteresis)
+                                                             : rd<Mem>(rec->hysteresis);
+  return checkReleaser(rt_->ces[ce].flags, rtbits::kCELatched, static_cast<Id>(rd<Mem>(rec->senseID)),
+                       rd<Mem>(rec->comparator), static_cast<int16_t>(rd<Mem>(rec->senseValue)), h,
+                       Kind::CompetenceElement, ce) == SUCCESS;
+}
+
+// Among CEs [first, end) that are NOT_TESTED (or NOT_RELEASED too), the one
+// with the lowest priority >= minPriority, first in plan order; never one of
+// priority MAX (quirk). The run is sorted highest priority first, so scan it
+// from the end and stop at the first group above a candidate's.
+template <class Id, class Mem>
+Id Engine<Id, Mem>::findNextCE(Id first, Id end, uint32_t minPriority, bool notReleasedToo) const {
+  Id found = end;
+  Id foundPriority = 0;
+  for (Id i = end; i > first;) {
+    --i;
+    const Id p = cePriority(i);
+    if (p < minPriority) continue;
+    if (p == kMax) break;
+    if (found != end && p != foundPriority) break;
+    const CEState st = ceState(i);
+    if (st == CEState::NotTested || (notReleasedToo && st == CEState::NotReleased)) {
+      found = i;
+      foundPriority = p;
+    }
+  }
+  return found;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execCompetence(Id c) {
+  executed(Kind::Competence, c);
+  const Id first = plan_->firstCE(c);
+  const Id end = plan_->endCE(c);
+  const bool orMode = rd<Mem>(plan_->competence(c)->useOR) != 0;
+  Id& current = rt_->competenceCurrent[c];
+  Status r = FAIL;
+  Id ce = end;
+  if (!current) {
+    // Entry: highest released CE, trying groups from the top (SPEC §7).
+    clearCompetence(first, end);
+    for (Id i = first; i < end; ++i) {
+      if (cePriority(i) == 0) break;  // quirk: priority 0 is never taken
+      if (releases(i)) {
+        ce = i;
+        break;
+      }
+      setCEState(i, CEState::NotReleased);
+    }
+  } else {
+    // Resume (Drive Execution Optimisation): keep the focus on `current`.
+    ce = static_cast<Id>(current - 1);
+    const Id p = cePriority(ce);
+    for (Id i = first; i < end; ++i)
+      if (cePriority(i) == p && ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
+    for (;;) {
+      const Id h = static_cast<Id>(rd<Mem>(plan_->ce(ce)->child));
+      const bool reflex = plan_->childKind(h) == Kind::ActionPattern &&
+                          rt_->patternCurrent[plan_->childIndex(h)] != 0;
+      if (reflex || releases(ce)) break;
+      setCEState(ce, CEState::NotReleased);
+      Id next = end;
+      if (orMode) {
+        next = findNextCE(first, end, p, false);
+        if (next != end && cePriority(next) != p) next = end;
+      }
+      ce = next;
+      if (ce == end) break;
+      current = static_cast<Id>(ce + 1);
+    }
+  }
+  if (ce != end) {
+    const Id p = cePriority(ce);
+    r = execCE(ce);
+    switch (statusOf(r)) {
+      case SUCCESS: {
+        setCEState(ce, CEState::Succeeded);
+        const Id next = findNextCE(first, end, orMode ? p + 1u : p, true);
+        if (next != end) {
+          current = static_cast<Id>(next + 1);
+          r = withStatus(r, IN_PROGRESS);
+        }
+        break;
+      }
+      case IN_PROGRESS:
+        setCEState(ce, CEState::InProgress);
+        current = static_cast<Id>(ce + 1);
+        break;
+      default: {
+        setCEState(ce, statusOf(r) == FAIL ? CEState::Failed : CEState::Errored);
+        if (orMode) {
+          const Id next = findNextCE(first, end, p, true);
+          if (next != end && cePriority(next) == p) {
+            current = static_cast<Id>(next + 1);
+            r = IN_PROGRESS;  // quirk: bare, the data bits are dropped
+          }
+        }
+        break;
+      }
+    }
+  }
+  finished(Kind::Competence, c, r);
+  if (statusOf(r) != IN_PROGRESS) {
+    current = 0;
+    clearCompetence(first, end);
+  }
+  return r;
+}
+
+}  // namespace instinct

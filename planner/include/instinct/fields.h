@@ -1,0 +1,59 @@
+// The fields of each element kind, in the order of its `A` command (SPEC §11)
+// — which is also the byte order of its record (plan.h). One table drives the
+// parser's range checks, the record writer and the record reader.
+#pragma once
+#include "port.h"
+#include "types.h"
+
+namespace instinct {
+
+// Field type letters.
+//  i own ID (1..MAX)        p parent reference (0..MAX)   r child reference (0..MAX)
+//  n unsigned, ID width     c comparator (0..255)         b flag (0 or 1)
+//  u unsigned 16-bit        s signed 16-bit
+constexpr uint8_t kMaxFields = 12;
+
+inline const char* fieldSpec(Kind k) {
+  static const char kA[] INSTINCT_FLASH = "ins";
+  static const char kP[] INSTINCT_FLASH = "i";
+  static const char kC[] INSTINCT_FLASH = "ib";
+  static const char kE[] INSTINCT_FLASH = "iprnnncsnn";
+  static const char kL[] INSTINCT_FLASH = "iprn";
+  static const char kD[] INSTINCT_FLASH = "irnuncsssnnn";
+  switch (k) {
+    case Kind::Action: return kA;
+    case Kind::ActionPattern: return kP;
+    case Kind::Competence: return kC;
+    case Kind::CompetenceElement: return kE;
+    case Kind::ActionPatternElement: return kL;
+    default: return kD;
+  }
+}
+
+template <class Id>
+constexpr uint8_t fieldWidth(char type) {
+  return type == 'c' || type == 'b' ? 1 : type == 'u' || type == 's' ? 2 : sizeof(Id);
+}
+
+// Range of a field type; signed values are carried as their 16-bit pattern.
+template <class Id>
+inline bool fieldFits(char type, int32_t v) {
+  switch (type) {
+    case 'i': return v >= 1 && v <= IdTraits<Id>::kMax;
+    case 'c': return v >= 0 && v <= 255;
+    case 'b': return v == 0 || v == 1;
+    case 'u': return v >= 0 && v <= 0xFFFF;
+    case 's': return v >= -32768 && v <= 32767;
+    default: return v >= 0 && v <= IdTraits<Id>::kMax;
+  }
+}
+
+// Element fields in command order; f[0] is the element ID. Signed fields
+// hold their two's-complement bit pattern.
+struct ElementFields {
+  Kind kind;
+  uint8_t n;
+  uint16_t f[kMaxFields];
+};
+
+}  // namespace instinct

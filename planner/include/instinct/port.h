@@ -1,0 +1,60 @@
+// The port layer: the only place that knows where a plan's bytes live.
+// The engine reads every plan byte through a Mem policy, so one engine runs a
+// plan in RAM, in flash (PROGMEM) or in EEPROM. Multi-byte fields are stored
+// little-endian, so an image built on the host runs unchanged on AVR.
+#pragma once
+#include <stdint.h>
+
+#if defined(__AVR__)
+#include <avr/eeprom.h>
+#include <avr/pgmspace.h>
+#endif
+
+namespace instinct {
+
+// Plan bytes in ordinary data memory.
+struct RamMem {
+  static uint8_t u8(const uint8_t* p) { return *p; }
+  static uint16_t u16(const uint8_t* p) {
+#if defined(__AVR__)
+    return *reinterpret_cast<const uint16_t*>(p);  // AVR: little-endian, no alignment
+#else
+    return static_cast<uint16_t>(p[0] | (p[1] << 8));
+#endif
+  }
+};
+
+#if defined(__AVR__)
+// Plan bytes in program memory (an image declared PROGMEM).
+struct PgmMem {
+  static uint8_t u8(const uint8_t* p) { return pgm_read_byte(p); }
+  static uint16_t u16(const uint8_t* p) { return pgm_read_word(p); }
+};
+// Plan bytes in EEPROM (an image declared EEMEM); p is an EEPROM address.
+struct EepromMem {
+  static uint8_t u8(const uint8_t* p) { return eeprom_read_byte(p); }
+  static uint16_t u16(const uint8_t* p) {
+    return eeprom_read_word(reinterpret_cast<const uint16_t*>(p));
+  }
+};
+#else
+// On the host, flash and EEPROM are simulated by ordinary memory.
+using PgmMem = RamMem;
+using EepromMem = RamMem;
+#endif
+
+}  // namespace instinct
+
+// Constant tables of the core live in flash on AVR (PROGMEM), so they cost
+// no RAM; flashByte reads one byte of such a table.
+#if defined(__AVR__)
+#define INSTINCT_FLASH PROGMEM
+namespace instinct {
+inline uint8_t flashByte(const void* p) { return pgm_read_byte(p); }
+}  // namespace instinct
+#else
+#define INSTINCT_FLASH
+namespace instinct {
+inline uint8_t flashByte(const void* p) { return *static_cast<const uint8_t*>(p); }
+}  // namespace instinct
+#endif
