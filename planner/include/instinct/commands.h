@@ -116,7 +116,7 @@ CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
   if (n != 1) return res;
   const char letter = s[start];
   const char* spec;
-  Kind kind;
+  Kind kind = Kind::Action;
   if (group == 'A')
     spec = kindOfLetter(letter, kind) ? fieldSpec(kind) : nullptr;
   else
@@ -207,8 +207,8 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
     return res;
   };
   detail::LineBuffer line;
-  Kind kind;
-  Id index;
+  Kind kind = Kind::Action;
+  Id index = 0;
   switch (pc.group) {
     case 0: return res;
     case 'R':
@@ -227,6 +227,7 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
     case 'A': {
       if (t.readOnly()) return refuse(Refusal::ReadOnly, 0);
       ElementFields e;
+      e.kind = Kind::Action;
       kindOfLetter(pc.letter, e.kind);
       e.n = pc.n;
       for (uint8_t i = 0; i < pc.n; ++i) e.f[i] = pc.v[i];

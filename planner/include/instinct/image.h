@@ -117,6 +117,7 @@ class ImagePlanner {
     if (attached_) engine_.processTimers(t);
   }
   void attachMonitor(const Monitor* m) { engine_.attachMonitor(m); }
+  void setEnv(const Env& env) { env_ = env; }
 
   // The command-interpreter target interface (commands.h): read-only.
   bool readOnly() const { return true; }

@@ -114,8 +114,8 @@ class Planner {
   Refusal add(const ElementFields& e) {
     const uint8_t k = kindIndex(e.kind);
     if (view_.count.n[k] >= cap_.n[k]) return Refusal::NoRoom;
-    Kind ok;
-    Id oi;
+    Kind ok = Kind::Action;
+    Id oi = 0;
     if (find(static_cast<Id>(e.f[0]), ok, oi)) return Refusal::DuplicateId;
     if (linked_) unlink();
     const Id index = view_.count.n[k];
@@ -175,6 +175,8 @@ class Planner {
   uint8_t globalMonitorFlags() const { return rt_.globalFlags; }
 #endif
   void attachMonitor(const Monitor* m) { engine_.attachMonitor(m); }
+  void setEnv(const Env& env) { cfg_.env = env; }
+  void setProblemSink(const ProblemSink& sink) { cfg_.problems = sink; }
 
   // Checks SPEC §12 and links the plan if anything changed since the last
   // check, reporting each problem to config.problems. True when well formed
@@ -261,8 +263,8 @@ class Planner {
     for (Kind k : withChild) {
       for (Id i = 0; i < view_.n(k); ++i) {
         const Id child = getId(k, i, childOffset(k));
-        Kind ck;
-        Id ci;
+        Kind ck = Kind::Action;
+        Id ci = 0;
         if (!find(child, ck, ci))
           problem(ProblemCode::MissingChild, k, i, k == Kind::Drive ? 2 : 3, child);
         else if (ck != Kind::Action && ck != Kind::ActionPattern && ck != Kind::Competence)
@@ -270,8 +272,8 @@ class Planner {
         if (k == Kind::Drive) continue;
         const Kind want = k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
         const Id parent = getId(k, i, kParentOff);
-        Kind pk;
-        Id pi;
+        Kind pk = Kind::Action;
+        Id pi = 0;
         if (!find(parent, pk, pi))
           problem(ProblemCode::MissingParent, k, i, 2, parent);
         else if (pk != want)
@@ -289,8 +291,8 @@ class Planner {
 
   // Build form -> linked form (plan.h). References are known to resolve.
   void toLinked() {
-    Kind k;
-    Id i;
+    Kind k = Kind::Action;
+    Id i = 0;
     const Kind parentKinds[2][2] = {{Kind::CompetenceElement, Kind::Competence},
                                     {Kind::ActionPatternElement, Kind::ActionPattern}};
     for (const auto& pk : parentKinds) {
@@ -336,7 +338,7 @@ class Planner {
       const Id ka = getId(ek, a, kSortKeyOff), kb = getId(ek, b, kSortKeyOff);
       return descending ? ka > kb : ka < kb;
     };
-    uint8_t tmp[sizeof(CERec<Id>) > sizeof(APERec<Id>) ? sizeof(CERec<Id>) : sizeof(APERec<Id>)];
+    uint8_t tmp[32];  // larger than any record
     for (Id i = 1; i < n; ++i) {
       Id j = i;
       while (j > 0 && before(i, static_cast<Id>(j - 1))) --j;

@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(instinct VERSION 0.1.0 LANGUAGES C CXX)
+
+# The core (planner/) is freestanding C++14; everything on the host is C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(INSTINCT_SANITIZE "Build the host code with AddressSanitizer and UBSan" OFF)
+option(INSTINCT_FIRMWARE "Build the AVR firmware (needs avr-g++ and AVR Libc)" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(InstinctWarnings)
+include(CTest)
+
+# The read-only corpus of real plans, beside the project (CI always has it).
+set(INSTINCT_SHARED_PLANS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/plans" CACHE PATH
+    "Folder of the real 2016 plans (tests skip, saying so, when it is absent)")
+
+if(INSTINCT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(GTest REQUIRED)
+find_package(CLI11 REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(planner)
+add_subdirectory(cli)
+if(INSTINCT_FIRMWARE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/avr)
+  add_subdirectory(firmware)
+endif()

@@ -1,0 +1,30 @@
+// Bytes a plan takes in each layout, as laid out on AVR (no padding): the
+// figures `instinct info` and the reports print.
+#pragma once
+#include <cstddef>
+
+#include "instinct/host/plan_desc.h"
+
+namespace instinct::host {
+
+struct Footprint {
+  size_t records = 0;         // the plan's element records
+  size_t runtime = 0;         // runtime state, counters and flags excluded
+  size_t counters = 0;        // executions/successes, 4 bytes per element
+  size_t monitorFlags = 0;    // 1 byte per element
+  size_t imageHeader = 0;     // binary image header
+  // Plan built in RAM by the text commands: everything in RAM.
+  size_t ramLayout(bool withCounters) const {
+    return records + runtime + (withCounters ? counters + monitorFlags : 0);
+  }
+  // Plan as an image in flash or EEPROM: only the runtime state in RAM.
+  size_t imageBytes() const { return imageHeader + records; }
+  size_t imageRam(bool withCounters) const { return runtime + (withCounters ? counters + monitorFlags : 0); }
+};
+
+// Counts per kind, indexed by Kind.
+Footprint footprint(const size_t (&count)[6], int idBits);
+Footprint footprint(const PlanDesc& plan, int idBits);
+size_t recordBytes(Kind k, int idBits);
+
+}  // namespace instinct::host

@@ -1,0 +1,13 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace instinct::cli {
+
+void addRun(CLI::App& app);
+void addInfo(CLI::App& app);
+
+// The exit status the chosen subcommand set.
+int exitCode();
+void setExitCode(int code);
+
+}  // namespace instinct::cli

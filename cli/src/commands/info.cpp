@@ -1,0 +1,80 @@
+// instinct info: element counts, highest ID and bytes per layout.
+#include <iomanip>
+#include <iostream>
+
+#include "commands.h"
+#include "instinct/host/footprint.h"
+#include "instinct/host/plan_file.h"
+
+namespace instinct::cli {
+
+namespace {
+int exitCode_ = 0;
+
+struct InfoOptions {
+  std::string plan;
+  bool lenient = false;
+};
+
+template <class Id>
+bool load(const InfoOptions& o, host::HostPlanner<Id>& p, host::Diagnostics& diags) {
+  return p.loadFile(o.plan, o.lenient, diags);
+}
+
+int info(const InfoOptions& o) {
+  // Load with 16-bit IDs, which holds every plan; say whether 8 bits would.
+  host::Diagnostics diags16, diags8;
+  host::HostPlanner<uint16_t> p16;
+  if (!load(o, p16, diags16)) {
+    for (const auto& d : diags16) std::cerr << d.str() << "\n";
+    return 1;
+  }
+  host::HostPlanner<uint8_t> p8;
+  const bool fits8 = load(o, p8, diags8);
+  for (const auto& d : diags16)
+    if (d.warning) std::cerr << d.str() << "\n";
+  const host::PlanDesc& plan = p16.desc();
+  std::cout << "plan " << o.plan << "\n";
+  std::cout << "elements " << plan.elements.size() << ":";
+  const Kind order[] = {Kind::Drive, Kind::Competence, Kind::CompetenceElement, Kind::ActionPattern,
+                        Kind::ActionPatternElement, Kind::Action};
+  const char* abbrev[] = {"D", "C", "CE", "AP", "APE", "A"};
+  for (size_t i = 0; i < 6; ++i) std::cout << " " << abbrev[i] << " " << plan.count(order[i]);
+  std::cout << "\n";
+  std::cout << "highest ID " << p16.core().highestId() << "\n";
+  std::cout << "8-bit IDs: " << (fits8 ? "fits" : "does not fit (needs --ids 16)") << "\n";
+  std::cout << "nesting " << (p16.core().nestingLevels() - 1) << " competence/pattern levels below a drive\n\n";
+  std::cout << "bytes (AVR layout)          8-bit IDs   16-bit IDs\n";
+  const host::Footprint f8 = host::footprint(plan, 8), f16 = host::footprint(plan, 16);
+  const double n = static_cast<double>(plan.elements.size());
+  auto row = [&](const char* what, size_t a, size_t b) {
+    std::cout << std::left << std::setw(26) << what << std::right << std::setw(8) << a << " (" << std::fixed
+              << std::setprecision(1) << std::setw(4) << a / n << "/el)" << std::setw(8) << b << " (" << std::setw(4)
+              << b / n << "/el)\n";
+  };
+  row("plan records", f8.records, f16.records);
+  row("runtime state", f8.runtime, f16.runtime);
+  row("counters + monitor flags", f8.counters + f8.monitorFlags, f16.counters + f16.monitorFlags);
+  std::cout << "RAM layout (plan built by text commands):\n";
+  row("  RAM, no counters", f8.ramLayout(false), f16.ramLayout(false));
+  row("  RAM, with counters", f8.ramLayout(true), f16.ramLayout(true));
+  std::cout << "image layout (plan in flash or EEPROM):\n";
+  row("  flash/EEPROM image", f8.imageBytes(), f16.imageBytes());
+  row("  RAM, no counters", f8.imageRam(false), f16.imageRam(false));
+  row("  RAM, with counters", f8.imageRam(true), f16.imageRam(true));
+  return 0;
+}
+}  // namespace
+
+int exitCode() { return exitCode_; }
+void setExitCode(int c) { exitCode_ = c; }
+
+void addInfo(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand("info", "Element counts, highest ID and the bytes the plan takes per layout");
+  cmd->add_option("plan", o->plan, "plan file (.inst)")->required()->check(CLI::ExistingFile);
+  cmd->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning");
+  cmd->callback([o] { setExitCode(info(*o)); });
+}
+
+}  // namespace instinct::cli

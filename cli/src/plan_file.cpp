@@ -1,0 +1,360 @@
+#include "instinct/host/plan_file.h"
+
+#include <sstream>
+
+namespace instinct::host {
+
+namespace {
+
+std::vector<std::string> splitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string cur;
+  for (char c : text) {
+    if (c == '\n') {
+      lines.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) lines.push_back(cur);
+  return lines;
+}
+
+// Words of a line up to a `//` comment, with their 1-based columns.
+std::vector<std::pair<std::string, int>> words(const std::string& line) {
+  std::vector<std::pair<std::string, int>> out;
+  size_t i = 0;
+  const size_t end = line.find("//");
+  const size_t n = std::min(end, line.size());
+  while (i < n) {
+    while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const size_t start = i;
+    while (i < n && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > start) out.push_back({line.substr(start, i - start), static_cast<int>(start + 1)});
+  }
+  return out;
+}
+
+// The command words (after an optional PLAN) of a line, e.g. "A E".
+std::vector<std::pair<std::string, int>> commandWords(const std::string& line) {
+  auto w = words(line);
+  if (!w.empty() && w[0].first == "PLAN") w.erase(w.begin());
+  return w;
+}
+
+const char* commandFieldName(const std::string& group, const std::string& letter, size_t i) {
+  static const char* kRI[] = {"nAP", "nAPE", "nC", "nCE", "nD", "nA"};
+  static const char* kFlags[] = {"executed", "success", "inProgress", "fail", "error", "sense"};
+  Kind k;
+  if (group == "A" && letter.size() == 1 && kindOfLetter(letter[0], k)) return fieldName(k, i);
+  if (group == "R" && letter == "I" && i < 6) return kRI[i];
+  if (group == "M" && letter == "N") return i == 0 ? "id" : i <= 6 ? kFlags[i - 1] : "?";
+  if (group == "M" && letter == "G" && i < 6) return kFlags[i];
+  if (group == "I") return "planId";
+  return "id";
+}
+
+std::string kindPhrase(Kind k) {
+  switch (k) {
+    case Kind::Action: return "an Action";
+    case Kind::ActionPattern: return "an Action Pattern";
+    case Kind::Competence: return "a Competence";
+    case Kind::CompetenceElement: return "a Competence Element";
+    case Kind::ActionPatternElement: return "an Action Pattern Element";
+    case Kind::Drive: return "a Drive";
+  }
+  return "?";
+}
+
+}  // namespace
+
+template <class Id>
+std::string refusalMessage(const std::string& line, const CommandResult& r) {
+  const auto w = commandWords(line);
+  std::string group = w.size() > 0 ? w[0].first : "";
+  std::string letter = w.size() > 1 ? w[1].first : "";
+  const std::string cmd = group + " " + letter;
+  const size_t fieldIndex = r.field ? r.field - 1u : 0u;
+  const std::string field = commandFieldName(group, letter, fieldIndex);
+  const std::string token = r.field && w.size() > 1u + r.field ? w[1u + r.field].first : "";
+  char type = 'n';
+  Kind kind;
+  if (group == "A" && letter.size() == 1 && kindOfLetter(letter[0], kind))
+    type = static_cast<char>(fieldSpec(kind)[fieldIndex]);
+  else if (group == "M" || (group == "R" && letter == "C"))
+    type = fieldIndex == 0 && letter == "N" ? 'r' : 'b';
+  else if (group == "I")
+    type = 'u';
+  const int bits = IdTraits<Id>::kBits;
+  const std::string idWidth = "an " + std::to_string(bits) + "-bit ID (0.." + std::to_string(IdTraits<Id>::kMax) + ")";
+  std::ostringstream m;
+  switch (r.refusal) {
+    case Refusal::None: return "";
+    case Refusal::UnknownCommand:
+      m << "unknown command '" << (w.empty() ? "" : w[0].first) << (w.size() > 1 && w[0].first.size() == 1 ? " " + letter : "") << "'";
+      return m.str();
+    case Refusal::MissingField: m << cmd << ": missing field " << field; return m.str();
+    case Refusal::ExtraField: m << cmd << ": too many fields (" << (r.field - 1) << " expected)"; return m.str();
+    case Refusal::NotANumber: m << cmd << ": " << field << " '" << token << "' is not a decimal number"; return m.str();
+    case Refusal::OutOfRange:
+      m << cmd << ": " << field << " " << token;
+      switch (type) {
+        case 'i': m << " is not an element ID (1.." << IdTraits<Id>::kMax << " with " << bits << "-bit IDs)"; break;
+        case 'c': m << " is not a comparator code (0..255)"; break;
+        case 'b': m << " must be 0 or 1"; break;
+        case 'u': m << " does not fit 16 bits (0..65535)"; break;
+        case 's': m << " does not fit a signed 16-bit number (-32768..32767)"; break;
+        default: m << " does not fit " << idWidth; break;
+      }
+      return m.str();
+    case Refusal::DuplicateId: m << cmd << ": id " << token << " is already used"; return m.str();
+    case Refusal::NoRoom:
+      if (group == "R") m << cmd << ": not enough memory for this reservation";
+      else m << cmd << ": no room for another element of this kind (reserve it with R I)";
+      return m.str();
+    case Refusal::NotFound: m << cmd << ": no element with id " << token; return m.str();
+    case Refusal::ReadOnly: m << cmd << ": the plan is a read-only image"; return m.str();
+  }
+  return "refused";
+}
+
+bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineNo, std::string& error) {
+  auto w = words(line);
+  if (!w.empty() && w[0].first == "PLAN") w.erase(w.begin());
+  if (w.empty()) return true;
+  const std::string& tag = w[0].first;
+  std::map<uint32_t, std::string>* table = tag == "PELEM" ? &names.elements
+                                           : tag == "RACTION" ? &names.actions
+                                           : tag == "RSENSE" ? &names.senses
+                                                               : nullptr;
+  if (!table) return true;
+  std::map<uint32_t, int>& lines = tag == "PELEM" ? names.elementLines : tag == "RACTION" ? names.actionLines : names.senseLines;
+  if (w.size() != 2) {
+    error = tag + ": expected one name=id";
+    return false;
+  }
+  const std::string& nv = w[1].first;
+  const size_t eq = nv.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == nv.size()) {
+    error = tag + ": expected name=id, got '" + nv + "'";
+    return false;
+  }
+  const std::string num = nv.substr(eq + 1);
+  uint64_t v = 0;
+  for (char c : num) {
+    if (c < '0' || c > '9') {
+      error = tag + ": id '" + num + "' is not a decimal number";
+      return false;
+    }
+    v = v * 10 + static_cast<uint64_t>(c - '0');
+    if (v > 0xFFFFFFu) break;
+  }
+  const uint64_t max = idBits == 8 ? 0xFF : 0xFFFF;
+  if (v > max) {
+    error = tag + ": id " + num + " does not fit an " + std::to_string(idBits) + "-bit ID";
+    return false;
+  }
+  (*table)[static_cast<uint32_t>(v)] = nv.substr(0, eq);
+  lines[static_cast<uint32_t>(v)] = lineNo;
+  return true;
+}
+
+bool loadNamesFile(const std::string& path, int idBits, Names& names, Diagnostics& diags) {
+  std::string text;
+  if (!readFile(path, text, diags)) return false;
+  bool ok = true;
+  int n = 0;
+  for (const std::string& line : splitLines(text)) {
+    ++n;
+    std::string error;
+    if (!parseNamesLine(line, idBits, names, n, error)) {
+      diags.push_back({path, n, 0, error, false});
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+template <class Id>
+struct HostPlanner<Id>::Store {
+  std::vector<uint8_t> blocks[2];
+  int current = 0;
+  std::vector<uint8_t> idKind;
+  std::vector<Id> idIndex;
+  std::unique_ptr<Planner<Id>> planner;
+  PlanDesc desc;
+  Names names;
+  std::vector<std::string> output;
+
+  Store() : idKind(IdTraits<Id>::kMax + 1u, 0), idIndex(IdTraits<Id>::kMax + 1u, 0) {
+    PlannerConfig<Id> cfg;
+    cfg.reserve = [](void* ctx, size_t bytes) -> uint8_t* {
+      Store* s = static_cast<Store*>(ctx);
+      // Alternate two blocks: the old plan stays readable while R I clears it.
+      s->current ^= 1;
+      s->blocks[s->current].assign(bytes ? bytes : 1, 0);
+      return s->blocks[s->current].data();
+    };
+    cfg.context = this;
+    cfg.idKind = idKind.data();
+    cfg.idIndex = idIndex.data();
+    planner = std::make_unique<Planner<Id>>(cfg);
+    desc.idBits = IdTraits<Id>::kBits;
+  }
+};
+
+template <class Id>
+HostPlanner<Id>::HostPlanner() : store_(std::make_unique<Store>()) {}
+template <class Id>
+HostPlanner<Id>::~HostPlanner() = default;
+template <class Id>
+Planner<Id>& HostPlanner<Id>::core() { return *store_->planner; }
+template <class Id>
+const Planner<Id>& HostPlanner<Id>::core() const { return *store_->planner; }
+template <class Id>
+const PlanDesc& HostPlanner<Id>::desc() const { return store_->desc; }
+template <class Id>
+const Names& HostPlanner<Id>::names() const { return store_->names; }
+template <class Id>
+const std::vector<std::string>& HostPlanner<Id>::output() const { return store_->output; }
+
+template <class Id>
+bool HostPlanner<Id>::loadFile(const std::string& path, bool lenient, Diagnostics& diags) {
+  std::string text;
+  if (!readFile(path, text, diags)) return false;
+  return loadText(text, path, lenient, diags);
+}
+
+template <class Id>
+bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file, bool lenient, Diagnostics& diags) {
+  auto fresh = std::make_unique<Store>();
+  Store& s = *fresh;
+  const size_t before = diags.size();
+  Output out;
+  out.context = &s;
+  out.line = [](void* ctx, const char* t, uint8_t n) { static_cast<Store*>(ctx)->output.emplace_back(t, n); };
+  const std::vector<std::string> lines = splitLines(text);
+  std::map<uint32_t, int> lineOfId;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int lineNo = static_cast<int>(i + 1);
+    const std::string& line = lines[i];
+    ParsedCommand pc;
+    CommandResult r = parseCommand<Id>(line.data(), line.size(), pc);
+    if (r.ok() && pc.group == 0) {
+      std::string error;
+      if (!parseNamesLine(line, IdTraits<Id>::kBits, s.names, lineNo, error))
+        diags.push_back({file, lineNo, 0, error + (lenient ? " (line skipped)" : ""), lenient});
+      continue;
+    }
+    if (r.ok()) r = executeCommand(*s.planner, pc, &out);
+    if (!r.ok()) {
+      std::string msg = refusalMessage<Id>(line, r);
+      if (r.refusal == Refusal::DuplicateId) {
+        auto it = lineOfId.find(pc.v[0]);
+        if (it != lineOfId.end()) msg += " (by line " + std::to_string(it->second) + ")";
+      }
+      diags.push_back({file, lineNo, r.column, msg + (lenient ? " (line skipped)" : ""), lenient});
+      continue;
+    }
+    if (pc.group == 'R') {
+      s.desc.elements.clear();
+      lineOfId.clear();
+    } else if (pc.group == 'A') {
+      ElementDesc e;
+      kindOfLetter(pc.letter, e.kind);
+      const char* spec = fieldSpec(e.kind);
+      for (uint8_t f = 0; f < pc.n; ++f)
+        e.fields.push_back(spec[f] == 's' ? static_cast<int16_t>(pc.v[f]) : static_cast<int32_t>(pc.v[f]));
+      e.line = lineNo;
+      lineOfId[e.id()] = lineNo;
+      s.desc.elements.push_back(std::move(e));
+    } else if (pc.group == 'I' && pc.letter == 'S') {
+      s.desc.planId = pc.v[0];
+    }
+  }
+  const bool refused = diags.size() > before && hasErrors(Diagnostics(diags.begin() + static_cast<long>(before), diags.end()));
+  // SPEC §12 problems, each at the line of the element at fault.
+  struct Ctx {
+    Store* s;
+    Diagnostics* diags;
+    const std::string* file;
+    const std::vector<std::string>* lines;
+  } ctx{&s, &diags, &file, &lines};
+  ProblemSink sink;
+  sink.context = &ctx;
+  sink.onProblem = [](void* c, const Problem& p) {
+    Ctx& x = *static_cast<Ctx*>(c);
+    const ElementDesc* e = x.s->desc.find(p.id);
+    const int lineNo = e ? e->line : 0;
+    int column = 0;
+    if (e && p.field) {
+      const auto w = commandWords((*x.lines)[static_cast<size_t>(lineNo - 1)]);
+      if (w.size() > 1u + p.field) column = w[1 + p.field].second;
+    }
+    std::ostringstream m;
+    if (e) m << kindCommand(p.kind) << " " << p.id << ": ";
+    const std::string field = p.field ? fieldName(p.kind, p.field - 1u) : "";
+    const ElementDesc* target = x.s->desc.find(p.ref);
+    switch (p.code) {
+      case ProblemCode::NoDrive: m << "the plan has no drive"; break;
+      case ProblemCode::MissingChild:
+      case ProblemCode::MissingParent:
+        if (p.ref == 0) m << field << " is 0 (none)";
+        else m << field << " " << p.ref << " is not an element of the plan";
+        break;
+      case ProblemCode::WrongChildKind:
+        m << "child " << p.ref << " is " << kindPhrase(target->kind)
+          << "; a child must be an Action, an Action Pattern or a Competence";
+        break;
+      case ProblemCode::WrongParentKind:
+        m << "parent " << p.ref << " is " << kindPhrase(target->kind) << ", not "
+          << (p.kind == Kind::CompetenceElement ? "a Competence" : "an Action Pattern");
+        break;
+      case ProblemCode::EmptyCompetence: m << "the competence has no competence elements"; break;
+      case ProblemCode::EmptyPattern: m << "the action pattern has no action pattern elements"; break;
+      case ProblemCode::Cycle: m << "it can reach itself through its children (a cycle)"; break;
+      case ProblemCode::BadImage: m << "not a valid plan image"; break;
+    }
+    x.diags->push_back({*x.file, lineNo, column, m.str(), false});
+  };
+  s.planner->setProblemSink(sink);
+  const bool wellFormed = s.planner->check();
+  s.planner->setProblemSink(ProblemSink());
+  if (refused && !lenient) return false;
+  if (!wellFormed) return false;
+  s.desc.planId = s.planner->planId();
+  store_ = std::move(fresh);
+  applyContext();
+  return true;
+}
+
+template <class Id>
+void HostPlanner<Id>::applyContext() {
+  Planner<Id>& p = *store_->planner;
+  p.setEnv(env_);
+  p.attachMonitor(monitor_);
+  if (monitor_) p.setGlobalMonitorFlags(globalFlags_);
+}
+template <class Id>
+void HostPlanner<Id>::setEnv(const Env& env) {
+  env_ = env;
+  applyContext();
+}
+template <class Id>
+void HostPlanner<Id>::attachMonitor(const Monitor* monitor) {
+  monitor_ = monitor;
+  applyContext();
+}
+template <class Id>
+void HostPlanner<Id>::setGlobalMonitorFlags(uint8_t flags) {
+  globalFlags_ = flags;
+  store_->planner->setGlobalMonitorFlags(flags);
+}
+
+template class HostPlanner<uint8_t>;
+template class HostPlanner<uint16_t>;
+template std::string refusalMessage<uint8_t>(const std::string&, const CommandResult&);
+template std::string refusalMessage<uint16_t>(const std::string&, const CommandResult&);
+
+}  // namespace instinct::host

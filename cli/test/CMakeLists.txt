@@ -1,0 +1,9 @@
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(cli_tests ${cli_tests})
+target_link_libraries(cli_tests PRIVATE instinct_host GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE INSTINCT_SHARED_PLANS="${INSTINCT_SHARED_PLANS}"
+                                             INSTINCT_PLANS="${PROJECT_SOURCE_DIR}/plans"
+                                             INSTINCT_EXE="$<TARGET_FILE:instinct>")
+add_dependencies(cli_tests instinct)
+instinct_warnings(cli_tests)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

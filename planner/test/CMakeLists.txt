@@ -1,0 +1,15 @@
+# One test executable for the SPEC rules, named after SPEC sections.
+file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(core_tests ${core_tests})
+target_link_libraries(core_tests PRIVATE instinct_host GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE INSTINCT_SHARED_PLANS="${INSTINCT_SHARED_PLANS}"
+                                              INSTINCT_PLANS="${PROJECT_SOURCE_DIR}/plans")
+instinct_warnings(core_tests)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+
+# The core must build as freestanding C++14 too (what avr-g++ 5.4 gets).
+add_library(core_cxx14_check OBJECT cxx14_check.cc)
+target_link_libraries(core_cxx14_check PRIVATE instinct_core)
+set_target_properties(core_cxx14_check PROPERTIES CXX_STANDARD 14)
+target_compile_options(core_cxx14_check PRIVATE -ffreestanding -fno-exceptions -fno-rtti -Wpedantic)
+instinct_warnings(core_cxx14_check)
