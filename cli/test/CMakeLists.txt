@@ -1,4 +1,7 @@
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT cli_tests)
+  return()  # no test files yet
+endif()
 add_executable(cli_tests ${cli_tests})
 target_link_libraries(cli_tests PRIVATE instinct_host GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE INSTINCT_SHARED_PLANS="${INSTINCT_SHARED_PLANS}"

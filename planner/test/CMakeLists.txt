@@ -1,5 +1,8 @@
 # One test executable for the SPEC rules, named after SPEC sections.
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT core_tests)
+  return()  # no test files yet
+endif()
 add_executable(core_tests ${core_tests})
 target_link_libraries(core_tests PRIVATE instinct_host GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE INSTINCT_SHARED_PLANS="${INSTINCT_SHARED_PLANS}"

@@ -14,6 +14,7 @@ int exitCode_ = 0;
 struct InfoOptions {
   std::string plan;
   bool lenient = false;
+  std::string format = "text";
 };
 
 template <class Id>
@@ -34,6 +35,23 @@ int info(const InfoOptions& o) {
   for (const auto& d : diags16)
     if (d.warning) std::cerr << d.str() << "\n";
   const host::PlanDesc& plan = p16.desc();
+  const host::Footprint f8 = host::footprint(plan, 8), f16 = host::footprint(plan, 16);
+  if (o.format == "kv") {
+    // One key=value a line, for scripts.
+    std::cout << "plan=" << o.plan << "\nelements=" << plan.elements.size() << "\n";
+    const char* keys[] = {"actions", "patterns", "competences", "competence_elements", "pattern_elements", "drives"};
+    for (uint8_t k = 0; k < kKinds; ++k) std::cout << keys[k] << "=" << plan.count(static_cast<Kind>(k)) << "\n";
+    std::cout << "highest_id=" << p16.core().highestId() << "\nfits_8bit=" << (fits8 ? 1 : 0) << "\n";
+    for (int bits : {8, 16}) {
+      const host::Footprint& f = bits == 8 ? f8 : f16;
+      const std::string b = std::to_string(bits);
+      std::cout << "records_" << b << "=" << f.records << "\nruntime_" << b << "=" << f.runtime << "\n"
+                << "ram_layout_" << b << "=" << f.ramLayout(false) << "\nram_layout_counters_" << b << "="
+                << f.ramLayout(true) << "\nimage_" << b << "=" << f.imageBytes() << "\nimage_ram_" << b << "="
+                << f.imageRam(false) << "\nimage_ram_counters_" << b << "=" << f.imageRam(true) << "\n";
+    }
+    return 0;
+  }
   std::cout << "plan " << o.plan << "\n";
   std::cout << "elements " << plan.elements.size() << ":";
   const Kind order[] = {Kind::Drive, Kind::Competence, Kind::CompetenceElement, Kind::ActionPattern,
@@ -45,7 +63,6 @@ int info(const InfoOptions& o) {
   std::cout << "8-bit IDs: " << (fits8 ? "fits" : "does not fit (needs --ids 16)") << "\n";
   std::cout << "nesting " << (p16.core().nestingLevels() - 1) << " competence/pattern levels below a drive\n\n";
   std::cout << "bytes (AVR layout)          8-bit IDs   16-bit IDs\n";
-  const host::Footprint f8 = host::footprint(plan, 8), f16 = host::footprint(plan, 16);
   const double n = static_cast<double>(plan.elements.size());
   auto row = [&](const char* what, size_t a, size_t b) {
     std::cout << std::left << std::setw(26) << what << std::right << std::setw(8) << a << " (" << std::fixed
@@ -74,6 +91,8 @@ void addInfo(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Element counts, highest ID and the bytes the plan takes per layout");
   cmd->add_option("plan", o->plan, "plan file (.inst)")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning");
+  cmd->add_option("--format", o->format, "text (for a person) or kv (key=value lines, for scripts)")
+      ->check(CLI::IsMember({"text", "kv"}));
   cmd->callback([o] { setExitCode(info(*o)); });
 }
 
