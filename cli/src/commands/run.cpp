@@ -28,15 +28,6 @@ const char* driveStatusName(DriveStatus s) {
   return "?";
 }
 
-const char* statusName(Status s) {
-  switch (statusOf(s)) {
-    case FAIL: return "FAIL";
-    case SUCCESS: return "SUCCESS";
-    case IN_PROGRESS: return "IN_PROGRESS";
-    default: return "ERROR";
-  }
-}
-
 // Rewrites one canonical trace line for a person, names in place of IDs.
 std::string prettyLine(const std::string& line, const host::Names& names) {
   std::istringstream in(line);
@@ -110,7 +101,6 @@ int runWith(const RunOptions& o) {
   host::runScenario(*target, scenario, topt, [&](const std::string& line) {
     std::cout << (o.pretty ? prettyLine(line, names) : line) << "\n";
   });
-  (void)statusName;
   return 0;
 }
 

@@ -135,11 +135,7 @@ class ImagePlanner {
   ElementCounters counters(Kind k, Id i) const { return rt_.counters[kindIndex(k)][i]; }
 #endif
 #if INSTINCT_MONITOR
-  void setMonitorFlags(Kind k, Id i, uint8_t flags) {
-    uint8_t& f = rt_.monitorFlags[kindIndex(k)][i];
-    rt_.flaggedElements = static_cast<uint16_t>(rt_.flaggedElements + (flags != 0) - (f != 0));
-    f = flags;
-  }
+  void setMonitorFlags(Kind k, Id i, uint8_t flags) { rt_.setMonitorFlags(k, i, flags); }
   void setGlobalMonitorFlags(uint8_t flags) { rt_.globalFlags = flags; }
 #endif
   const View& view() const { return view_; }

@@ -165,11 +165,7 @@ class Planner {
   ElementCounters counters(Kind k, Id index) const { return rt_.counters[kindIndex(k)][index]; }
 #endif
 #if INSTINCT_MONITOR
-  void setMonitorFlags(Kind k, Id index, uint8_t flags) {
-    uint8_t& f = rt_.monitorFlags[kindIndex(k)][index];
-    rt_.flaggedElements = static_cast<uint16_t>(rt_.flaggedElements + (flags != 0) - (f != 0));
-    f = flags;
-  }
+  void setMonitorFlags(Kind k, Id index, uint8_t flags) { rt_.setMonitorFlags(k, index, flags); }
   uint8_t monitorFlags(Kind k, Id index) const { return rt_.monitorFlags[kindIndex(k)][index]; }
   void setGlobalMonitorFlags(uint8_t flags) { rt_.globalFlags = flags; }
   uint8_t globalMonitorFlags() const { return rt_.globalFlags; }

@@ -89,6 +89,12 @@ struct Runtime {
   }
 
 #if INSTINCT_MONITOR
+  // One element's six monitor flags (SPEC §10), keeping flaggedElements.
+  void setMonitorFlags(Kind k, Id i, uint8_t flags) {
+    uint8_t& f = monitorFlags[kindIndex(k)][i];
+    flaggedElements = static_cast<uint16_t>(flaggedElements + (flags != 0) - (f != 0));
+    f = flags;
+  }
   void clearMonitorFlags(const Counts<Id>& cap) {
     for (uint8_t k = 0; k < kKinds; ++k)
       for (Id i = 0; i < cap.n[k]; ++i) monitorFlags[k][i] = 0;
