@@ -132,6 +132,9 @@ class Planner {
 #if INSTINCT_MONITOR
     rt_.monitorFlags[k][index] = 0;
 #endif
+#if INSTINCT_COUNTERS
+    rt_.counters[k][index] = ElementCounters{0, 0};  // D C before the first check
+#endif
     ++view_.count.n[k];
     if (cfg_.idKind) {
       cfg_.idKind[e.f[0]] = static_cast<uint8_t>(k + 1);
