@@ -89,7 +89,7 @@ void describeElement(const PlanView<Id, Mem>& v, Kind k, Id index, bool linked, 
 // whose children are all actions or already peeled gets its nesting level
 // (1 + the deepest child's). Whatever cannot be peeled lies on a cycle or
 // leads into one; a second, backward peel drops those that only lead into
-// one, and each remaining element is reported. Uses the runtime's
+// one, and each remaining element that can reach itself is reported. Uses the runtime's
 // current-element slots as scratch, so the runtime must be reset afterwards.
 // Returns the deepest nesting level over all drives, or 0 if there is a cycle.
 template <class Id, class Mem>
@@ -175,12 +175,44 @@ Id peelPlan(const PlanView<Id, Mem>& v, Runtime<Id>& rt, const ProblemSink& repo
         }
     }
   }
+  // What is left lies on a cycle or between two cycles: report only the
+  // elements that reach themselves. A search from each marks the left
+  // elements it reaches with kMark (levels stay far below it: a level is at
+  // most the number of patterns and competences, and each of those needs a
+  // child element with an ID of its own, so there are fewer than kMax/2).
+  const Id kMark = static_cast<Id>(IdTraits<Id>::kMax - 1);
+  auto markChildren = [&](bool pattern, Id node) -> bool {
+    bool marked = false;
+    const Id first = pattern ? v.firstAPE(node) : v.firstCE(node);
+    const Id end = pattern ? v.endAPE(node) : v.endCE(node);
+    for (Id e = first; e < end; ++e) {
+      Id* s = slotOf(static_cast<Id>(pattern ? rd<Mem>(v.ape(e)->child) : rd<Mem>(v.ce(e)->child)));
+      if (s && *s == 0) {
+        *s = kMark;
+        marked = true;
+      }
+    }
+    return marked;
+  };
   for (uint8_t pass = 0; pass < 2; ++pass) {
     const bool pattern = pass == 0;
     const Kind k = pattern ? Kind::ActionPattern : Kind::Competence;
     const Id* slot = pattern ? slotP : slotC;
-    for (Id i = 0; i < (pattern ? nP : nC); ++i)
-      if (slot[i] == 0) report(Problem{ProblemCode::Cycle, k, v.idOf(k, i), 0, 0});
+    for (Id i = 0; i < (pattern ? nP : nC); ++i) {
+      if (slot[i] != 0) continue;
+      for (bool grew = markChildren(pattern, i); grew;) {
+        grew = false;
+        for (uint8_t q = 0; q < 2; ++q)
+          for (Id j = 0; j < (q == 0 ? nP : nC); ++j)
+            if ((q == 0 ? slotP : slotC)[j] == kMark && markChildren(q == 0, j)) grew = true;
+      }
+      const bool onCycle = slot[i] == kMark;
+      for (Id j = 0; j < nP; ++j)
+        if (slotP[j] == kMark) slotP[j] = 0;
+      for (Id j = 0; j < nC; ++j)
+        if (slotC[j] == kMark) slotC[j] = 0;
+      if (onCycle) report(Problem{ProblemCode::Cycle, k, v.idOf(k, i), 0, 0});
+    }
   }
   return 0;
 }
