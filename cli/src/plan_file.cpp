@@ -1,5 +1,8 @@
 #include "instinct/host/plan_file.h"
 
+#include <algorithm>
+#include <map>
+#include <set>
 #include <sstream>
 
 namespace instinct::host {
@@ -67,6 +70,85 @@ std::string kindPhrase(Kind k) {
   return "?";
 }
 
+// "Action Pattern" and so on, without the article.
+std::string kindWords(Kind k) {
+  const std::string p = kindPhrase(k);
+  return p.substr(p.find(' ') + 1);
+}
+
+// One SPEC §12 problem as a diagnostic at the line (and the column of the
+// field) of the element at fault.
+void pushProblem(const PlanDesc& desc, const std::vector<std::string>& lines, const std::string& file,
+                 const Problem& p, Diagnostics& diags) {
+  const ElementDesc* e = desc.find(p.id);
+  const int lineNo = e ? e->line : 0;
+  int column = 0;
+  if (e && p.field && lineNo > 0) {
+    const auto w = commandWords(lines[static_cast<size_t>(lineNo - 1)]);
+    if (w.size() > 1u + p.field) column = w[1 + p.field].second;
+  }
+  std::ostringstream m;
+  if (e) m << kindCommand(p.kind) << " " << p.id << ": ";
+  const std::string field = p.field ? fieldName(p.kind, p.field - 1u) : "";
+  const ElementDesc* target = desc.find(p.ref);
+  switch (p.code) {
+    case ProblemCode::NoDrive: m << "the plan has no drive"; break;
+    case ProblemCode::MissingChild:
+    case ProblemCode::MissingParent:
+      if (p.ref == 0) m << field << " is 0 (none)";
+      else m << field << " " << p.ref << " is not an element of the plan";
+      break;
+    case ProblemCode::WrongChildKind:
+      m << "child " << p.ref << " is " << (target ? kindPhrase(target->kind) : std::string("?"))
+        << "; a child must be an Action, an Action Pattern or a Competence";
+      break;
+    case ProblemCode::WrongParentKind:
+      m << "parent " << p.ref << " is " << (target ? kindPhrase(target->kind) : std::string("?")) << ", not "
+        << (p.kind == Kind::CompetenceElement ? "a Competence" : "an Action Pattern");
+      break;
+    case ProblemCode::EmptyCompetence: m << "the competence has no competence elements"; break;
+    case ProblemCode::EmptyPattern: m << "the action pattern has no action pattern elements"; break;
+    case ProblemCode::Cycle: m << "it can reach itself through its children (a cycle)"; break;
+    case ProblemCode::BadImage: m << "not a valid plan image"; break;
+  }
+  diags.push_back({file, lineNo, column, m.str(), false});
+}
+
+// Action Patterns, then Competences, in plan order, that reach themselves
+// through the references that resolve to an element of the right kind.
+std::vector<Problem> cyclesOf(const PlanDesc& desc) {
+  std::map<uint32_t, Kind> kinds;
+  for (const ElementDesc& e : desc.elements) kinds.emplace(e.id(), e.kind);
+  auto is = [&](uint32_t id, Kind k) {
+    auto it = kinds.find(id);
+    return it != kinds.end() && it->second == k;
+  };
+  std::map<uint32_t, std::vector<uint32_t>> children;  // C or AP -> its C and AP children
+  for (const ElementDesc& e : desc.elements) {
+    if (e.kind != Kind::CompetenceElement && e.kind != Kind::ActionPatternElement) continue;
+    const uint32_t parent = static_cast<uint32_t>(e[1]), child = static_cast<uint32_t>(e[2]);
+    const Kind want = e.kind == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
+    if (is(parent, want) && (is(child, Kind::Competence) || is(child, Kind::ActionPattern)))
+      children[parent].push_back(child);
+  }
+  std::vector<Problem> out;
+  for (Kind k : {Kind::ActionPattern, Kind::Competence})
+    for (const ElementDesc* e : desc.ofKind(k)) {
+      std::set<uint32_t> seen;
+      std::vector<uint32_t> todo = children[e->id()];
+      bool cycle = false;
+      while (!todo.empty() && !cycle) {
+        const uint32_t id = todo.back();
+        todo.pop_back();
+        cycle = id == e->id();
+        if (!seen.insert(id).second) continue;
+        for (uint32_t c : children[id]) todo.push_back(c);
+      }
+      if (cycle) out.push_back(Problem{ProblemCode::Cycle, k, static_cast<uint16_t>(e->id()), 0, 0});
+    }
+  return out;
+}
+
 }  // namespace
 
 template <class Id>
@@ -87,20 +169,25 @@ std::string refusalMessage(const std::string& line, const CommandResult& r) {
   else if (group == "I")
     type = 'u';
   const int bits = IdTraits<Id>::kBits;
-  const std::string idWidth = "an " + std::to_string(bits) + "-bit ID (0.." + std::to_string(IdTraits<Id>::kMax) + ")";
+  const std::string idWidth = std::string(bits == 8 ? "an " : "a ") + std::to_string(bits) + "-bit ID (0.." +
+                              std::to_string(IdTraits<Id>::kMax) + ")";
   std::ostringstream m;
   switch (r.refusal) {
     case Refusal::None: return "";
-    case Refusal::UnknownCommand:
+    case Refusal::UnknownCommand: {
       m << "unknown command '" << (w.empty() ? "" : w[0].first) << (w.size() > 1 && w[0].first.size() == 1 ? " " + letter : "") << "'";
+      const bool lower = (group.size() == 1 && group[0] >= 'a' && group[0] <= 'z') ||
+                         (group.size() == 1 && letter.size() == 1 && letter[0] >= 'a' && letter[0] <= 'z');
+      if (lower) m << " (command letters are upper case)";
       return m.str();
+    }
     case Refusal::MissingField: m << cmd << ": missing field " << field; return m.str();
     case Refusal::ExtraField: m << cmd << ": too many fields (" << (r.field - 1) << " expected)"; return m.str();
     case Refusal::NotANumber: m << cmd << ": " << field << " '" << token << "' is not a decimal number"; return m.str();
     case Refusal::OutOfRange:
       m << cmd << ": " << field << " " << token;
       switch (type) {
-        case 'i': m << " is not an element ID (1.." << IdTraits<Id>::kMax << " with " << bits << "-bit IDs)"; break;
+        case 'i': m << " is not an element ID (1.." << +IdTraits<Id>::kMax << " with " << bits << "-bit IDs)"; break;
         case 'c': m << " is not a comparator code (0..255)"; break;
         case 'b': m << " must be 0 or 1"; break;
         case 'u': m << " does not fit 16 bits (0..65535)"; break;
@@ -111,7 +198,9 @@ std::string refusalMessage(const std::string& line, const CommandResult& r) {
     case Refusal::DuplicateId: m << cmd << ": id " << token << " is already used"; return m.str();
     case Refusal::NoRoom:
       if (group == "R") m << cmd << ": not enough memory for this reservation";
-      else m << cmd << ": no room for another element of this kind (reserve it with R I)";
+      else if (group == "A" && letter.size() == 1 && kindOfLetter(letter[0], kind))
+        m << cmd << ": no room for another " << kindWords(kind);
+      else m << cmd << ": no room for another element";
       return m.str();
     case Refusal::NotFound: m << cmd << ": no element with id " << token; return m.str();
     case Refusal::ReadOnly: m << cmd << ": the plan is a read-only image"; return m.str();
@@ -119,7 +208,8 @@ std::string refusalMessage(const std::string& line, const CommandResult& r) {
   return "refused";
 }
 
-bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineNo, std::string& error) {
+bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineNo, std::string& error,
+                    int* column) {
   auto w = words(line);
   if (!w.empty() && w[0].first == "PLAN") w.erase(w.begin());
   if (w.empty()) return true;
@@ -130,33 +220,32 @@ bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineN
                                                                : nullptr;
   if (!table) return true;
   std::map<uint32_t, int>& lines = tag == "PELEM" ? names.elementLines : tag == "RACTION" ? names.actionLines : names.senseLines;
-  if (w.size() != 2) {
-    error = tag + ": expected one name=id";
+  const char* what = tag == "PELEM" ? "element" : tag == "RACTION" ? "action" : "sense";
+  auto fail = [&](size_t word, const std::string& m) {
+    error = tag + ": " + m;
+    if (column) *column = w[std::min(word, w.size() - 1)].second;
     return false;
-  }
+  };
+  if (w.size() == 1) return fail(0, std::string("expected name=id after it (the name of an ") + what + " ID)");
+  if (w.size() > 2) return fail(2, "expected one name=id, got more words ('" + w[2].first + "')");
   const std::string& nv = w[1].first;
   const size_t eq = nv.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == nv.size()) {
-    error = tag + ": expected name=id, got '" + nv + "'";
-    return false;
-  }
+  if (eq == std::string::npos || eq == 0 || eq + 1 == nv.size())
+    return fail(1, "expected name=id, got '" + nv + "'");
   const std::string num = nv.substr(eq + 1);
   uint64_t v = 0;
   for (char c : num) {
-    if (c < '0' || c > '9') {
-      error = tag + ": id '" + num + "' is not a decimal number";
-      return false;
-    }
+    if (c < '0' || c > '9') return fail(1, "id '" + num + "' is not a decimal number");
     v = v * 10 + static_cast<uint64_t>(c - '0');
     if (v > 0xFFFFFFu) break;
   }
   const uint64_t max = idBits == 8 ? 0xFF : 0xFFFF;
-  if (v > max) {
-    error = tag + ": id " + num + " does not fit an " + std::to_string(idBits) + "-bit ID";
-    return false;
-  }
+  if (v > max)
+    return fail(1, "id " + num + " does not fit " + (idBits == 8 ? "an " : "a ") + std::to_string(idBits) +
+                       "-bit ID (0.." + std::to_string(max) + ")");
   (*table)[static_cast<uint32_t>(v)] = nv.substr(0, eq);
   lines[static_cast<uint32_t>(v)] = lineNo;
+  if (column) *column = 0;
   return true;
 }
 
@@ -168,8 +257,9 @@ bool loadNamesFile(const std::string& path, int idBits, Names& names, Diagnostic
   for (const std::string& line : splitLines(text)) {
     ++n;
     std::string error;
-    if (!parseNamesLine(line, idBits, names, n, error)) {
-      diags.push_back({path, n, 0, error, false});
+    int column = 0;
+    if (!parseNamesLine(line, idBits, names, n, error, &column)) {
+      diags.push_back({path, n, column, error, false});
       ok = false;
     }
   }
@@ -236,6 +326,7 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
   out.line = [](void* ctx, const char* t, uint8_t n) { static_cast<Store*>(ctx)->output.emplace_back(t, n); };
   const std::vector<std::string> lines = splitLines(text);
   std::map<uint32_t, int> lineOfId;
+  int reservedAt = 0;  // line of the R I in force, 0 = none
   for (size_t i = 0; i < lines.size(); ++i) {
     const int lineNo = static_cast<int>(i + 1);
     const std::string& line = lines[i];
@@ -243,8 +334,9 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
     CommandResult r = parseCommand<Id>(line.data(), line.size(), pc);
     if (r.ok() && pc.group == 0) {
       std::string error;
-      if (!parseNamesLine(line, IdTraits<Id>::kBits, s.names, lineNo, error))
-        diags.push_back({file, lineNo, 0, error + (lenient ? " (line skipped)" : ""), lenient});
+      int column = 0;
+      if (!parseNamesLine(line, IdTraits<Id>::kBits, s.names, lineNo, error, &column))
+        diags.push_back({file, lineNo, column, error + (lenient ? " (line skipped)" : ""), lenient});
       continue;
     }
     if (r.ok()) r = executeCommand(*s.planner, pc, &out);
@@ -252,7 +344,17 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
       std::string msg = refusalMessage<Id>(line, r);
       if (r.refusal == Refusal::DuplicateId) {
         auto it = lineOfId.find(pc.v[0]);
-        if (it != lineOfId.end()) msg += " (by line " + std::to_string(it->second) + ")";
+        const ElementDesc* other = s.desc.find(pc.v[0]);
+        if (it != lineOfId.end() && other)
+          msg += " (by the " + std::string(kindCommand(other->kind)) + " on line " + std::to_string(it->second) + ")";
+      }
+      Kind kind;
+      if (r.refusal == Refusal::NoRoom && pc.group == 'A' && kindOfLetter(pc.letter, kind)) {
+        if (reservedAt == 0)
+          msg += " (no R I before this line reserved room)";
+        else
+          msg += " (the R I on line " + std::to_string(reservedAt) + " reserved room for " +
+                 std::to_string(+s.planner->capacity()[kind]) + ")";
       }
       diags.push_back({file, lineNo, r.column, msg + (lenient ? " (line skipped)" : ""), lenient});
       continue;
@@ -260,6 +362,7 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
     if (pc.group == 'R') {
       s.desc.elements.clear();
       lineOfId.clear();
+      reservedAt = pc.letter == 'I' ? lineNo : 0;
     } else if (pc.group == 'A') {
       ElementDesc e;
       kindOfLetter(pc.letter, e.kind);
@@ -280,47 +383,23 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
     Diagnostics* diags;
     const std::string* file;
     const std::vector<std::string>* lines;
-  } ctx{&s, &diags, &file, &lines};
+    bool cycles;
+  } ctx{&s, &diags, &file, &lines, false};
   ProblemSink sink;
   sink.context = &ctx;
   sink.onProblem = [](void* c, const Problem& p) {
     Ctx& x = *static_cast<Ctx*>(c);
-    const ElementDesc* e = x.s->desc.find(p.id);
-    const int lineNo = e ? e->line : 0;
-    int column = 0;
-    if (e && p.field) {
-      const auto w = commandWords((*x.lines)[static_cast<size_t>(lineNo - 1)]);
-      if (w.size() > 1u + p.field) column = w[1 + p.field].second;
-    }
-    std::ostringstream m;
-    if (e) m << kindCommand(p.kind) << " " << p.id << ": ";
-    const std::string field = p.field ? fieldName(p.kind, p.field - 1u) : "";
-    const ElementDesc* target = x.s->desc.find(p.ref);
-    switch (p.code) {
-      case ProblemCode::NoDrive: m << "the plan has no drive"; break;
-      case ProblemCode::MissingChild:
-      case ProblemCode::MissingParent:
-        if (p.ref == 0) m << field << " is 0 (none)";
-        else m << field << " " << p.ref << " is not an element of the plan";
-        break;
-      case ProblemCode::WrongChildKind:
-        m << "child " << p.ref << " is " << kindPhrase(target->kind)
-          << "; a child must be an Action, an Action Pattern or a Competence";
-        break;
-      case ProblemCode::WrongParentKind:
-        m << "parent " << p.ref << " is " << kindPhrase(target->kind) << ", not "
-          << (p.kind == Kind::CompetenceElement ? "a Competence" : "an Action Pattern");
-        break;
-      case ProblemCode::EmptyCompetence: m << "the competence has no competence elements"; break;
-      case ProblemCode::EmptyPattern: m << "the action pattern has no action pattern elements"; break;
-      case ProblemCode::Cycle: m << "it can reach itself through its children (a cycle)"; break;
-      case ProblemCode::BadImage: m << "not a valid plan image"; break;
-    }
-    x.diags->push_back({*x.file, lineNo, column, m.str(), false});
+    if (p.code == ProblemCode::Cycle) x.cycles = true;
+    pushProblem(x.s->desc, *x.lines, *x.file, p, *x.diags);
   };
   s.planner->setProblemSink(sink);
   const bool wellFormed = s.planner->check();
   s.planner->setProblemSink(ProblemSink());
+  // The core looks for cycles only once every reference resolves; list the
+  // cycles among the references that do resolve as well, so one load shows
+  // every problem.
+  if (!wellFormed && !ctx.cycles)
+    for (const Problem& p : cyclesOf(s.desc)) pushProblem(s.desc, lines, file, p, diags);
   if (refused && !lenient) return false;
   if (!wellFormed) return false;
   s.desc.planId = s.planner->planId();

@@ -58,8 +58,9 @@ int runWith(const RunOptions& o) {
   for (const host::Diagnostic& d : diags) std::cerr << d.str() << "\n";
   if (!loaded || !scenarioOk) return 1;
   host::Names names = planner.names();
-  if (!o.names.empty() && !host::loadNamesFile(o.names, IdTraits<Id>::kBits, names, diags)) {
-    for (const host::Diagnostic& d : diags) std::cerr << d.str() << "\n";
+  host::Diagnostics nameDiags;
+  if (!o.names.empty() && !host::loadNamesFile(o.names, IdTraits<Id>::kBits, names, nameDiags)) {
+    for (const host::Diagnostic& d : nameDiags) std::cerr << d.str() << "\n";
     return 1;
   }
 

@@ -51,7 +51,10 @@ class HostPlanner {
 // Reads names lines (PELEM/RACTION/RSENSE) from a file; other command lines
 // are ignored. False when a names line is malformed.
 bool loadNamesFile(const std::string& path, int idBits, Names& names, Diagnostics& diags);
-bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineNo, std::string& error);
+// One line: true when it is no names line or a well-formed one (then added
+// to names); false with the reason and the 1-based column at fault.
+bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineNo, std::string& error,
+                    int* column = nullptr);
 
 // The message for a refused command line (without file and line).
 template <class Id>
