@@ -69,7 +69,8 @@ set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-set(_avr_common "-ffunction-sections -fdata-sections -mrelax -DF_CPU=${AVR_F_CPU}UL")
+# -Os here too, so that a build with no CMAKE_BUILD_TYPE is not built at -O0.
+set(_avr_common "-Os -ffunction-sections -fdata-sections -mrelax -DF_CPU=${AVR_F_CPU}UL")
 if(AVR_LTO)
   string(APPEND _avr_common " -flto -ffat-lto-objects")
 endif()
@@ -77,13 +78,10 @@ set(CMAKE_C_FLAGS_INIT "${_avr_common}")
 set(CMAKE_CXX_FLAGS_INIT "${_avr_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics")
 set(CMAKE_ASM_FLAGS_INIT "-x assembler-with-cpp")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections -mrelax")
-# Every build type optimises for size: flash is the scarce resource.
-foreach(_lang C CXX)
-  set(CMAKE_${_lang}_FLAGS_DEBUG_INIT "-Os -g")
-  set(CMAKE_${_lang}_FLAGS_RELEASE_INIT "-Os -DNDEBUG")
-  set(CMAKE_${_lang}_FLAGS_MINSIZEREL_INIT "-Os -DNDEBUG")
-  set(CMAKE_${_lang}_FLAGS_RELWITHDEBINFO_INIT "-Os -g -DNDEBUG")
-endforeach()
+# -Os is in the base flags, so a build with no build type, or MinSizeRel, is
+# optimised for size. CMake puts its own per-type defaults after these (-O3
+# for Release, -O2 for RelWithDebInfo), which would win; firmware/avr takes
+# them out again, another project should do likewise or use MinSizeRel.
 
 # avr_target_mcu(target mcu): compile and link target for one AVR part.
 function(avr_target_mcu target mcu)

@@ -19,6 +19,14 @@
 # and prints avr-size of all of them.
 cmake_minimum_required(VERSION 3.20)
 project(instinct_firmware LANGUAGES CXX)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "Build type" FORCE)
+endif()
+# Size first whatever the build type: CMake's per-type flags come after the
+# toolchain's -Os, so make their -O an -Os too.
+foreach(cfg RELEASE RELWITHDEBINFO DEBUG MINSIZEREL)
+  string(REGEX REPLACE "(^| )-O[0-3g]?( |$)" "\\1-Os\\2" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
+endforeach()
 
 if(NOT CMAKE_SYSTEM_PROCESSOR STREQUAL "avr")
   message(FATAL_ERROR "firmware/avr: configure with -DCMAKE_TOOLCHAIN_FILE=cmake/avr-gcc.cmake")
