@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "instinct/commands.h"
+#include "instinct/image.h"
 
 using namespace instinct;
 
@@ -767,6 +768,42 @@ TEST(Commands_Refusal, RefusalOnARunningPlanKeepsItsState) {
   ASSERT_EQ(rig.planner().runPlan(), SUCCESS);
   EXPECT_EQ(rig.ask("D C 1"), "1 4 4");
   EXPECT_EQ(rig.ask("D C 2"), "2 4 4");
+}
+
+TEST(Commands_Refusal, ImagePlanRefusesChangesAndAnswersQueries) {
+  Rig<uint8_t> rig;
+  buildBase(rig);
+  ASSERT_TRUE(rig.cmd("I S 77").ok());
+  std::vector<uint8_t> image(imageBytes(rig.planner().counts()));
+  ASSERT_EQ(writeImage(rig.planner(), image.data(), image.size()), image.size());
+  std::vector<uint8_t> rt(ImagePlanner<uint8_t, RamMem>::runtimeBytesFor(image.data(), image.size()));
+  ImagePlanner<uint8_t, RamMem> ip{Env()};
+  ASSERT_TRUE(ip.attach(image.data(), image.size(), rt.data(), rt.size()));
+  std::vector<std::string> replies;
+  Output out;
+  out.context = &replies;
+  out.line = [](void* c, const char* t, uint8_t n) { static_cast<std::vector<std::string>*>(c)->emplace_back(t, n); };
+  auto cmd = [&](const std::string& l) {
+    replies.clear();
+    return runCommand(ip, l.data(), l.size(), &out);
+  };
+  // What an image holds cannot change.
+  for (const char* l : {"R C", "R I 1 1 1 1 1 1", "A P 99", "A A 98 1 1", "PLAN A D 97 10 1 0 0 4 0 0 0 0 0 0"}) {
+    const CommandResult r = cmd(l);
+    EXPECT_STREQ(refusalName(r.refusal), "ReadOnly") << l;
+    EXPECT_EQ(r.field, 0) << l;
+    EXPECT_EQ(r.column, fieldColumn(l, 0)) << l;
+  }
+  // It answers as the plan it was made from.
+  for (const char* l : {"S C", "D H", "I R", "D N 10", "D N 11", "D N 20", "D N 21", "D N 30", "D N 31", "D N 40"}) {
+    ASSERT_TRUE(cmd(l).ok()) << l;
+    ASSERT_EQ(replies.size(), 1u) << l;
+    EXPECT_EQ(replies[0], rig.ask(l)) << l;
+  }
+  EXPECT_STREQ(refusalName(cmd("D N 99").refusal), "NotFound");
+  EXPECT_TRUE(cmd("M N 10 1 1 1 1 1 1").ok());
+  EXPECT_TRUE(cmd("M G 1 1 1 1 1 1").ok());
+  EXPECT_STREQ(refusalName(cmd("M N 99 1 1 1 1 1 1").refusal), "NotFound");
 }
 
 // ------------------------------------------------------------------ ranges
