@@ -14,7 +14,6 @@
 
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR avr)
-set(CMAKE_CROSSCOMPILING ON)
 
 if(NOT AVR_TOOLCHAIN_PREFIX)
   set(AVR_TOOLCHAIN_PREFIX "avr-")
@@ -70,7 +69,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 # -Os here too, so that a build with no CMAKE_BUILD_TYPE is not built at -O0.
-set(_avr_common "-Os -ffunction-sections -fdata-sections -mrelax -DF_CPU=${AVR_F_CPU}UL")
+# No switch-to-table conversion: AVR Libc puts such tables in .rodata, which
+# is RAM on AVR (and the tables cost more flash than the branches here).
+set(_avr_common "-Os -ffunction-sections -fdata-sections -fno-tree-switch-conversion -mrelax -DF_CPU=${AVR_F_CPU}UL")
 if(AVR_LTO)
   string(APPEND _avr_common " -flto -ffat-lto-objects")
 endif()

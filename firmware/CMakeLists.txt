@@ -25,6 +25,10 @@ set(INSTINCT_FW_DEFINES_atmega2560 "" CACHE STRING
     "Core switches for the ATmega2560 build (e.g. INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0)")
 set(INSTINCT_FW_DEFINES_atmega328p "" CACHE STRING
     "Core switches for the ATmega328P build (e.g. INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0)")
+# The core alone was 13,971 bytes of text when the firmware was added (the
+# 2016 planner: 6.0 KB plus 3.9 KB of avr-libc printf/scanf/malloc): over the
+# 8 KB target, so the hard budget is 16 KB and firmware.size prints the
+# distance to the target. -DINSTINCT_FW_CORE_BUDGET=8192 makes the target hard.
 set(INSTINCT_FW_CORE_BUDGET 16384 CACHE STRING
     "Most bytes of text the core alone (core-<mcu>.a) may take; firmware.size fails above it")
 set(INSTINCT_FW_CORE_TARGET 8192 CACHE STRING
