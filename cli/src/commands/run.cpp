@@ -56,6 +56,13 @@ int runWith(const RunOptions& o) {
   host::Scenario scenario;
   const bool scenarioOk = host::loadScenarioFile(o.scenario, IdTraits<Id>::kBits, scenario, diags);
   for (const host::Diagnostic& d : diags) std::cerr << d.str() << "\n";
+  if (!loaded && IdTraits<Id>::kBits == 8) {
+    // A plan with values above 255 may be a 16-bit plan (the Robot World's are).
+    host::HostPlanner<uint16_t> wide;
+    host::Diagnostics ignored;
+    if (wide.loadFile(o.plan, o.lenient, ignored))
+      std::cerr << o.plan << ": note: the plan loads with 16-bit IDs; try --ids 16\n";
+  }
   if (!loaded || !scenarioOk) return 1;
   host::Names names = planner.names();
   host::Diagnostics nameDiags;
