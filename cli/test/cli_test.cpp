@@ -163,8 +163,16 @@ TEST_F(Cli, RefusedPlanGoesToStderrAndPrintsNoTrace) {
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err,
             "bad.inst:3:11: A E: priority 300 does not fit an 8-bit ID (0..255)\n"
-            "bad.inst:2: A C 2: the competence has no competence elements\n");
+            "bad.inst:2: A C 2: the competence has no competence elements\n"
+            "bad.inst: note: the plan loads with 16-bit IDs; try --ids 16\n");
   (void)plan;
+}
+
+TEST_F(Cli, NoSixteenBitHintWhenThatWouldFailToo) {
+  file("worse.inst", "R I 0 0 0 0 1 1\nA A 4 1 0\nA D 1 5 10 0 0 4 0 0 0 0 0 0\n");
+  const Result r = run("run worse.inst --scenario " + file("s.scenario", kScenario));
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err.find("--ids 16"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, RefusedScenarioGoesToStderrAndRunsNothing) {
