@@ -115,6 +115,35 @@ TEST(Competence_Quirk, PriorityZeroCeNeverFoundAfterSuccess) {
   )");
 }
 
+TEST(Competence_Entry, PrioritiesAreIdWide16Bit) {
+  // 16-bit: 256 is above 255; the climb goes 1 -> 255 -> 256.
+  const std::string p = competence(AND,
+      "A E 21 20 11 1 0 51 4 0 0 0\n"
+      "A E 22 20 12 256 0 2 0 1 0 0\n"
+      "A E 23 20 13 255 0 3 0 1 0 0\n");
+  auto t = trace<uint16_t>(p, R"(
+    cycle
+    sense 3 1
+    sense 2 1
+    cycle 2
+  )");
+  EXPECT_TRACE(t, R"(
+    cycle 1
+    sense 2 0
+    sense 3 0
+    action 1 0 0 -> S
+    result P
+    cycle 2
+    sense 3 1
+    action 3 0 0 -> S
+    result P
+    cycle 3
+    sense 2 1
+    action 2 0 0 -> S
+    result S
+  )");
+}
+
 // ---- Resume ---------------------------------------------------------------
 
 TEST(Competence_Resume, KeepsFocusOnCurrentIgnoringHigherCes) {
@@ -789,6 +818,28 @@ TEST(Competence_Quirk, MaxPriorityCeNeverSiblingOnOrResume) {
     action 2 0 0 -> S
     result S
   )");
+}
+
+TEST(Competence_Quirk, MaxPriorityCurrentCeStillResumes) {
+  // The quirk is about the searches only: a MAX CE reached on entry stays
+  // current while IN_PROGRESS and is resumed directly.
+  const char* scenario = "action 1 P\ncycle 2\naction 1 S\ncycle\n";
+  const char* expected = R"(
+    cycle 1
+    sense 1 0
+    action 1 0 0 -> P
+    result P
+    cycle 2
+    sense 1 0
+    action 1 0 1 -> P
+    result P
+    cycle 3
+    sense 1 0
+    action 1 0 1 -> S
+    result S
+  )";
+  EXPECT_TRACE(trace(competence(OR, "A E 21 20 11 255 0 1 0 0 0 0\n"), scenario), expected);
+  EXPECT_TRACE(trace<uint16_t>(competence(AND, "A E 21 20 11 65535 0 1 0 0 0 0\n"), scenario), expected);
 }
 
 TEST(Competence_Quirk, BareInProgressAfterOrFailDropsData) {

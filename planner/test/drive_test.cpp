@@ -149,6 +149,24 @@ TEST(Drive_Selection, MaxPriorityDriveRuns) {
   EXPECT_TRACE(t16, "cycle 1\naction 1 0 0 -> S\nresult S");
 }
 
+TEST(Drive_Selection, PrioritiesAreIdWide16Bit) {
+  // 256 > 255 > 1 in the 16-bit build (not 0, 255, 1).
+  const std::string p = plan(
+      "A D 1 10 1 0 1 0 0 0 0 0 0 0\n"
+      "A D 2 11 255 0 2 0 0 0 0 0 0 0\n"
+      "A D 3 12 256 0 3 0 0 0 0 0 0 0\n"
+      "A A 10 1 0\n"
+      "A A 11 2 0\n"
+      "A A 12 3 0\n");
+  EXPECT_TRACE(trace<uint16_t>(p, "sense 3 1\ncycle\n"), R"(
+    cycle 1
+    sense 3 1
+    sense 2 0
+    action 2 0 0 -> S
+    result S
+  )");
+}
+
 TEST(Drive_Quirk, PriorityZeroNeverRuns) {
   // Released (sense 1 EQ 0 holds) but priority 0: never taken, its sense is
   // never even read. The same in the 16-bit build.
@@ -310,6 +328,7 @@ TEST(Drive_FrequencyGate, InterruptedDriveIsGatedAndStopsWhenGateFails) {
     result F
   )");
   EXPECT_EQ(l.driveStatus(2), DriveStatus::NotRunning);
+  EXPECT_FALSE(l.driveLatched(2));
   auto t2 = l.run("action 1 P\ntimers 3\ncycle\n");
   EXPECT_TRACE(t2, R"(
     cycle 1

@@ -79,6 +79,16 @@ TEST(Pattern_Sequence, EqualOrdersRunInPlanOrder) {
   )");
 }
 
+TEST(Pattern_Sequence, OrdersAreIdWide16Bit) {
+  const std::string p = pattern("A L 33 30 13 256\nA L 31 30 11 1\nA L 32 30 12 255\n");
+  auto t = trace<uint16_t>(p, "cycle 3\n");
+  EXPECT_TRACE(only(t, {"action"}), R"(
+    action 1 0 0 -> S
+    action 2 0 0 -> S
+    action 3 0 0 -> S
+  )");
+}
+
 TEST(Pattern_Sequence, InProgressApeRepeats) {
   auto t = trace(pattern(kThreeSteps), R"(
     action 1 P
