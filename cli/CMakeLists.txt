@@ -5,7 +5,8 @@ add_library(instinct_host STATIC
   src/plan_file.cpp
   src/scenario.cpp
   src/trace.cpp
-  src/footprint.cpp)
+  src/footprint.cpp
+  src/state.cpp)
 target_include_directories(instinct_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(instinct_host PUBLIC instinct_core)
 instinct_warnings(instinct_host)

@@ -1,0 +1,59 @@
+// The reference model: an executable specification of SPEC.md, written for a
+// reader, not for speed. It shares no execution code with planner/; it reads
+// the parsed plan description (host::PlanDesc) and builds its own tree of
+// objects. Each SPEC section is one function that reads like its text.
+#pragma once
+#include <memory>
+
+#include "instinct/engine.h"        // Env, Monitor, MonitorEvent (interfaces only)
+#include "instinct/host/plan_desc.h"
+#include "instinct/host/state.h"
+#include "instinct/host/trace.h"
+
+namespace instinct::model {
+
+class Model {
+ public:
+  // The plan must be well formed (loaded by the host loader). idBits (8 or
+  // 16) sets MAX for the quirks and saturations.
+  explicit Model(const host::PlanDesc& plan);
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  void setEnv(const Env& env);
+  // The monitor receives events whose global or element flag is set (§10);
+  // null detaches it.
+  void attachMonitor(const Monitor* monitor);
+  void setGlobalMonitorFlags(uint8_t flags);
+  void setMonitorFlags(uint32_t elementId, uint8_t flags);
+
+  Status runPlan();              // SPEC §4
+  void processTimers(uint16_t t);  // SPEC §9
+  void setDrivePriority(uint32_t driveId, uint32_t p);
+  void setRuntimeDrivePriority(uint32_t driveId, uint32_t p);
+
+  host::PlanState state() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Runs the model under a scenario (instinct run --engine model).
+class ModelTraceTarget : public host::TraceTarget {
+ public:
+  explicit ModelTraceTarget(Model& m) : m_(m) {}
+  void setEnv(const Env& env) override { m_.setEnv(env); }
+  void setEventMonitor(const Monitor* monitor) override {
+    m_.attachMonitor(monitor);
+    m_.setGlobalMonitorFlags(monitor ? kAllEvents : 0);
+  }
+  Status runPlan() override { return m_.runPlan(); }
+  void processTimers(uint16_t t) override { m_.processTimers(t); }
+
+ private:
+  Model& m_;
+};
+
+}  // namespace instinct::model
