@@ -1,5 +1,7 @@
 #include "instinct/host/state.h"
 
+#include "instinct/host/plan_desc.h"
+
 #include <sstream>
 
 namespace instinct::host {
