@@ -32,6 +32,7 @@ include(GoogleTest)
 
 add_subdirectory(planner)
 add_subdirectory(cli)
+add_subdirectory(model)
 if(INSTINCT_FIRMWARE)
   find_program(INSTINCT_AVR_GXX avr-g++)
   if(INSTINCT_AVR_GXX)

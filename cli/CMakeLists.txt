@@ -15,7 +15,9 @@ add_executable(instinct
   src/main.cpp
   src/commands/run.cpp
   src/commands/info.cpp)
-target_link_libraries(instinct PRIVATE instinct_host CLI11::CLI11)
+# instinct_model (model/) is defined after this folder; CMake resolves the
+# name when it generates the build.
+target_link_libraries(instinct PRIVATE instinct_host instinct_model CLI11::CLI11)
 instinct_warnings(instinct)
 
 if(BUILD_TESTING)

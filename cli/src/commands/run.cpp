@@ -7,6 +7,7 @@
 #include "instinct/host/plan_file.h"
 #include "instinct/image.h"
 #include "instinct/host/trace.h"
+#include "instinct/model/model.h"
 
 namespace instinct::cli {
 
@@ -71,11 +72,16 @@ int runWith(const RunOptions& o) {
     return 1;
   }
 
-  // The image engine runs the same plan from its binary image.
+  // The image engine runs the same plan from its binary image; the model
+  // engine runs the reference model (model/) built from the plan's description.
   std::vector<uint8_t> image, rtBuffer;
   std::unique_ptr<ImagePlanner<Id, RamMem>> imagePlanner;
+  std::unique_ptr<model::Model> modelPlanner;
   std::unique_ptr<host::TraceTarget> target;
-  if (o.engine == "image") {
+  if (o.engine == "model") {
+    modelPlanner = std::make_unique<model::Model>(planner.desc());
+    target = std::make_unique<model::ModelTraceTarget>(*modelPlanner);
+  } else if (o.engine == "image") {
     image.resize(imageBytes(planner.core().counts()));
     writeImage(planner.core(), image.data(), image.size());
     rtBuffer.resize(ImagePlanner<Id, RamMem>::runtimeBytesFor(image.data(), image.size()));
@@ -94,6 +100,18 @@ int runWith(const RunOptions& o) {
   if (o.pretty) {
     const auto& view = planner.core().view();
     topt.afterCycle = [&](uint64_t, Status) {
+      if (o.engine == "model") {
+        // The same line from the model's own state, drives in plan order.
+        const host::PlanState st = modelPlanner->state();
+        std::cout << "  drives:";
+        for (const host::ElementDesc* d : planner.desc().ofKind(Kind::Drive)) {
+          const host::ElementState& s = st.elements.at(d->id());
+          std::cout << " " << names.element(s.id) << " " << driveStatusName(s.status) << " p" << s.runtimePriority
+                    << (s.latched ? " latched" : "") << ";";
+        }
+        std::cout << "\n";
+        return;
+      }
       if (o.engine != "core") return;
       const auto& rt = planner.core().runtime();
       std::cout << "  drives:";
@@ -127,8 +145,9 @@ void addRun(CLI::App& app) {
   run->add_flag("--pretty", o->pretty, "print the run for a person: names, drive states");
   run->add_option("--names", o->names, "names file (PELEM/RACTION/RSENSE lines) for --pretty")
       ->check(CLI::ExistingFile);
-  run->add_option("--engine", o->engine, "what runs the plan: core (plan in RAM) or image (binary image)")
-      ->check(CLI::IsMember({"core", "image"}));
+  run->add_option("--engine", o->engine,
+                  "what runs the plan: core (plan in RAM), image (binary image) or model (the reference model)")
+      ->check(CLI::IsMember({"core", "image", "model"}));
   run->callback([o] { setExitCode(o->ids == 8 ? runWith<uint8_t>(*o) : runWith<uint16_t>(*o)); });
 }
 

@@ -27,11 +27,16 @@ class Model {
   void attachMonitor(const Monitor* monitor);
   void setGlobalMonitorFlags(uint8_t flags);
   void setMonitorFlags(uint32_t elementId, uint8_t flags);
+  uint8_t globalMonitorFlags() const;
+  uint8_t monitorFlags(uint32_t elementId) const;  // 0 for an unknown ID
 
   Status runPlan();              // SPEC §4
   void processTimers(uint16_t t);  // SPEC §9
   void setDrivePriority(uint32_t driveId, uint32_t p);
   void setRuntimeDrivePriority(uint32_t driveId, uint32_t p);
+  // Read them back (0 for an ID that is not a Drive).
+  uint32_t drivePriority(uint32_t driveId) const;
+  uint32_t runtimeDrivePriority(uint32_t driveId) const;
 
   host::PlanState state() const;
 
