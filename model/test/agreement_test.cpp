@@ -130,3 +130,12 @@ TEST(Model_Corpus, MonitorPlanRunsWith16BitIdsLeniently) {
   EXPECT_TRUE(m.lenient);
   agreeUnderMadeUpScenario<uint16_t>(readFile(file), true, 77, 1000, "DiaMonitorPlan3 seed 77");
 }
+
+// §2: the counters wrap at 16 bits, on both.
+TEST(Model_Bundled, CountersWrapLikeTheCore) {
+  const std::string text = readFile(kBundled / "frequency.inst");
+  const host::Scenario s = parseOrFail("cycle 70000\n", 8);
+  const SideBySide r = runSideBySide<uint8_t>(text, false, s, false);
+  EXPECT_TRUE(r.core == r.model) << firstDifference(r.core, r.model);
+  EXPECT_EQ(r.stateMismatchCycle, 0u) << r.stateDiff;
+}
