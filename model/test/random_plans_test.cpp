@@ -21,7 +21,9 @@ struct MadeUpPlan {
   std::vector<uint32_t> ids, driveIds, senseIds, actionIds;
 };
 
-MadeUpPlan makePlan(Random& rnd, uint32_t MAX) {
+// `size` 1 gives small plans, 2 plans about twice as big (more drives, more
+// elements per group, so more ties).
+MadeUpPlan makePlan(Random& rnd, uint32_t MAX, uint32_t size) {
   MadeUpPlan plan;
   std::set<uint32_t> used;
   auto newId = [&]() {
@@ -47,7 +49,8 @@ MadeUpPlan makePlan(Random& rnd, uint32_t MAX) {
   };
 
   std::vector<std::string> lines;
-  const uint32_t nA = 1 + rnd.below(6), nAP = rnd.below(4), nC = 1 + rnd.below(4), nD = 1 + rnd.below(4);
+  const uint32_t nA = 1 + rnd.below(6 * size), nAP = rnd.below(4 * size), nC = 1 + rnd.below(4 * size),
+                 nD = 1 + rnd.below(4 * size);
   std::vector<uint32_t> actions;
   for (uint32_t i = 0; i < nA; ++i) {
     const uint32_t id = newId();
@@ -67,13 +70,13 @@ MadeUpPlan makePlan(Random& rnd, uint32_t MAX) {
   uint32_t nCE = 0, nAPE = 0;
   const std::vector<uint32_t> priorities = {0, 1, 1, 2, 2, 2, 3, 3, 5, MAX - 1, MAX};
   for (const auto& [isCompetence, id] : composites) {
-    const uint32_t n = 1 + rnd.below(isCompetence ? 5 : 4);
+    const uint32_t n = 1 + rnd.below((isCompetence ? 5 : 4) * size);
     if (isCompetence) {
       lines.push_back("A C " + std::to_string(id) + " " + std::to_string(rnd.below(2)));
       for (uint32_t k = 0; k < n; ++k, ++nCE) {
         std::ostringstream s;
         s << "A E " << newId() << " " << id << " " << pickOf(children) << " " << pickOf(priorities) << " "
-          << pickOf({0, 0, 0, 1, 2, 3});
+          << pickOf({0, 0, 0, 1, 2, 3, MAX});
         releaser(s, false);
         lines.push_back(s.str());
       }
@@ -90,7 +93,7 @@ MadeUpPlan makePlan(Random& rnd, uint32_t MAX) {
     const uint32_t id = newId();
     plan.driveIds.push_back(id);
     s << "A D " << id << " " << pickOf(children) << " " << pickOf({0, 1, 2, 3, 3, 4, MAX - 1, MAX}) << " "
-      << pickOf({0, 0, 0, 1, 2, 5});
+      << pickOf({0, 0, 0, 1, 2, 5, 300, 65535});
     releaser(s, true);
     s << " " << pickOf({0, 1, 2, MAX}) << " " << pickOf({0, 0, 16, 32, 255}) << " "
       << pickOf({0, 0, 1, 2, 3, MAX});
@@ -288,11 +291,11 @@ void runMadeUpPlan(const MadeUpPlan& plan, uint64_t seed, int stepsToRun) {
 }
 
 template <class Id>
-void runManyMadeUpPlans(uint64_t firstSeed, int plans, int steps) {
+void runManyMadeUpPlans(uint64_t firstSeed, int plans, int steps, uint32_t size) {
   for (int i = 0; i < plans; ++i) {
     const uint64_t seed = firstSeed + static_cast<uint64_t>(i);
     Random rnd(seed);
-    const MadeUpPlan plan = makePlan(rnd, IdTraits<Id>::kMax);
+    const MadeUpPlan plan = makePlan(rnd, IdTraits<Id>::kMax, size);
     const int failuresBefore = ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count();
     runMadeUpPlan<Id>(plan, seed * 7919u, steps);
     if (::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count() != failuresBefore)
@@ -302,6 +305,11 @@ void runManyMadeUpPlans(uint64_t firstSeed, int plans, int steps) {
 
 }  // namespace
 
-TEST(Model_MadeUpPlans, AgreeWithTheCoreWith8BitIds) { runManyMadeUpPlans<uint8_t>(1000, 400, 1500); }
+TEST(Model_MadeUpPlans, AgreeWithTheCoreWith8BitIds) { runManyMadeUpPlans<uint8_t>(1000, 400, 1500, 1); }
 
-TEST(Model_MadeUpPlans, AgreeWithTheCoreWith16BitIds) { runManyMadeUpPlans<uint16_t>(50000, 150, 1500); }
+TEST(Model_MadeUpPlans, AgreeWithTheCoreWith16BitIds) { runManyMadeUpPlans<uint16_t>(50000, 150, 1500, 1); }
+
+TEST(Model_MadeUpPlans, BiggerPlansAgreeWithTheCore) {
+  runManyMadeUpPlans<uint8_t>(7000, 100, 2000, 2);
+  runManyMadeUpPlans<uint16_t>(90000, 50, 2000, 2);
+}
