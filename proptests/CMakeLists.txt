@@ -10,12 +10,12 @@ if(NOT rapidcheck_FOUND)
 endif()
 
 # Case counts, in percent of each property's default (README.md). Sanitizer
-# builds run a tenth of them by default: they are ~15x slower.
+# builds run 3 % of them by default: they are ~35x slower.
 set(INSTINCT_PROPTEST_PERCENT "" CACHE STRING
-    "Percent of the property tests' default case counts (empty: 100, or 10 with INSTINCT_SANITIZE)")
+    "Percent of the property tests' default case counts (empty: 100, or 3 with INSTINCT_SANITIZE)")
 if(INSTINCT_PROPTEST_PERCENT STREQUAL "")
   if(INSTINCT_SANITIZE)
-    set(proptest_percent 10)
+    set(proptest_percent 3)
   else()
     set(proptest_percent 100)
   endif()

@@ -556,7 +556,7 @@ void commandsAgainstStore(int bits) {
                                                            Reset, Monitor, Show, Show, PlanId, Garbage, Cycle>());
       },
       // Default case count per ID width (README.md).
-      1500);
+      8000);
 }
 
 }  // namespace

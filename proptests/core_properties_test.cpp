@@ -752,14 +752,14 @@ void determinism(const Observed& o) {
   TEST(CoreProperty8, Name) { runCoreProperty(8, checker, cases); }                    \
   TEST(CoreProperty16, Name) { runCoreProperty(16, checker, cases); }
 
-INSTINCT_CORE_PROPERTY(DeoResume, deoResume, 1500)
-INSTINCT_CORE_PROPERTY(ApReflex, apReflex, 1500)
-INSTINCT_CORE_PROPERTY(CompetenceAndOrGroups, competenceGroups, 1500)
-INSTINCT_CORE_PROPERTY(Retries, retries, 1500)
-INSTINCT_CORE_PROPERTY(Latching, latching, 1500)
-INSTINCT_CORE_PROPERTY(RampingAndFrequency, rampingAndFrequency, 1500)
-INSTINCT_CORE_PROPERTY(OneActionPerCycle, actionCalls, 1500)
-INSTINCT_CORE_PROPERTY(DriveSelection, driveSelection, 1500)
-INSTINCT_CORE_PROPERTY(Determinism, determinism, 800)
+INSTINCT_CORE_PROPERTY(DeoResume, deoResume, 6000)
+INSTINCT_CORE_PROPERTY(ApReflex, apReflex, 6000)
+INSTINCT_CORE_PROPERTY(CompetenceAndOrGroups, competenceGroups, 6000)
+INSTINCT_CORE_PROPERTY(Retries, retries, 6000)
+INSTINCT_CORE_PROPERTY(Latching, latching, 6000)
+INSTINCT_CORE_PROPERTY(RampingAndFrequency, rampingAndFrequency, 6000)
+INSTINCT_CORE_PROPERTY(OneActionPerCycle, actionCalls, 6000)
+INSTINCT_CORE_PROPERTY(DriveSelection, driveSelection, 6000)
+INSTINCT_CORE_PROPERTY(Determinism, determinism, 3000)
 
 }  // namespace instinct::prop

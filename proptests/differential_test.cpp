@@ -76,15 +76,16 @@ std::string firstDifference(const std::vector<std::string>& core, const std::vec
 void coreAgreesWithModel(int bits) {
   checkProperty(
       [bits] {
-        const PlanSpec plan = *genPlan(bits);
-        const ScenarioSpec scenario = *genScenario(plan);
+        const Generated g = *genCase(bits);
+        const PlanSpec& plan = g.plan;
+        const ScenarioSpec& scenario = g.scenario;
         Case kase(plan, scenario);
         const char* rule = "Core and model agree (SPEC §13)";
         std::string error;
         std::unique_ptr<LoadedCore> core = loadCore(plan, error);
         if (!core) kase.fail("generator: the plan loads", error);
         host::Scenario s;
-        if (!parseScenarioSpec(scenario, bits, s, error)) kase.fail("generator: the scenario parses", error);
+        if (!parseScenarioSpec(plan, scenario, s, error)) kase.fail("generator: the scenario parses", error);
         const Observation c = core->run(s, true);
         bool runaway = false;
         const size_t limit = 4 * c.trace.size() + 1000;
@@ -109,7 +110,7 @@ void coreAgreesWithModel(int bits) {
         PROP_CHECK(kase, rule, cq.trace == mq.trace, "with events off, " << firstDifference(cq.trace, mq.trace));
       },
       // Default case count per ID width (README.md).
-      6000);
+      15000);
 }
 
 }  // namespace

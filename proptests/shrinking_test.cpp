@@ -4,6 +4,7 @@
 // generators reach what they should: every kind, comparator and edge value.
 #include <algorithm>
 #include <set>
+#include <map>
 
 #include "support/harness.h"
 
@@ -29,17 +30,18 @@ Shrunk shrinkFalsehood(int bits, uint64_t seed, Pred holds) {
   static Shrunk last;
   last = Shrunk{};
   auto property = [bits, holds] {
-    const PlanSpec plan = *genPlan(bits);
-    const ScenarioSpec scenario = *genScenario(plan);
+    const Generated g = *genCase(bits);
+    const PlanSpec& plan = g.plan;
+    const ScenarioSpec& scenario = g.scenario;
     std::string error;
     std::unique_ptr<LoadedCore> core = loadCore(plan, error);
     RC_ASSERT(core != nullptr);
     host::Scenario s;
-    RC_ASSERT(parseScenarioSpec(scenario, bits, s, error));
+    RC_ASSERT(parseScenarioSpec(plan, scenario, s, error));
     const Observation obs = core->run(s, true);
     const PlanIndex ix(core->desc());
     if (!holds(ix, obs)) {
-      last = Shrunk{true, elementCount(plan), scenario.steps.size(), planText(plan), scenarioText(scenario)};
+      last = Shrunk{true, elementCount(plan), scenario.steps.size(), planText(plan), scenarioText(plan, scenario)};
       RC_FAIL("the deliberate counterexample");
     }
   };
@@ -60,6 +62,17 @@ bool anyEvent(const Observation& obs, Event ev, Kind kind) {
   return false;
 }
 
+// Fixed seeds per ID width; a reduced budget (sanitizer builds) runs the
+// first seed of the 8-bit width only.
+std::vector<std::pair<int, uint64_t>> runs(std::initializer_list<uint64_t> seeds) {
+  std::vector<std::pair<int, uint64_t>> out;
+  const bool reduced = budget(100) < 100;
+  for (int bits : {8, 16})
+    for (uint64_t seed : seeds)
+      if (!reduced || out.empty()) out.push_back({bits, seed});
+  return out;
+}
+
 void expectTiny(const Shrunk& s, size_t maxElements, size_t maxSteps) {
   ASSERT_TRUE(s.failed) << "the deliberately false property held";
   EXPECT_LE(s.elements, maxElements) << s.plan << s.scenario;
@@ -70,8 +83,7 @@ void expectTiny(const Shrunk& s, size_t maxElements, size_t maxSteps) {
 
 // An action pattern succeeds: drive, pattern, one APE, one action.
 TEST(Shrinking, PatternSuccessShrinksToFourElements) {
-  for (int bits : {8, 16})
-    for (uint64_t seed : {1u, 2u, 3u})
+  for (const auto& [bits, seed] : runs({1, 2, 3}))
       expectTiny(shrinkFalsehood(bits, seed, [](const PlanIndex&, const Observation& o) {
                    return !anyEvent(o, Event::Success, Kind::ActionPattern);
                  }),
@@ -81,8 +93,7 @@ TEST(Shrinking, PatternSuccessShrinksToFourElements) {
 // A CE absorbs a failure (retries): drive, competence, CE, action; one
 // failing action and one cycle.
 TEST(Shrinking, AbsorbedRetryShrinksToFourElements) {
-  for (int bits : {8, 16})
-    for (uint64_t seed : {4u, 5u, 6u})
+  for (const auto& [bits, seed] : runs({4, 5, 6}))
       expectTiny(shrinkFalsehood(bits, seed, [](const PlanIndex& ix, const Observation& o) {
                    for (const CycleObs& c : o.cycles)
                      for (uint32_t x : ix.ces())
@@ -95,8 +106,7 @@ TEST(Shrinking, AbsorbedRetryShrinksToFourElements) {
 // An OR competence moves to a sibling after a failure: drive, competence,
 // two CEs, one action; one failing action and one cycle.
 TEST(Shrinking, OrSiblingAfterFailureShrinksToFiveElements) {
-  for (int bits : {8, 16})
-    for (uint64_t seed : {7u, 8u, 9u})
+  for (const auto& [bits, seed] : runs({7, 8, 9}))
       expectTiny(shrinkFalsehood(bits, seed, [](const PlanIndex& ix, const Observation& o) {
                    for (const CycleObs& c : o.cycles)
                      for (uint32_t comp : ix.competences())
@@ -108,16 +118,39 @@ TEST(Shrinking, OrSiblingAfterFailureShrinksToFiveElements) {
                  5, 2);
 }
 
+// A competence three levels deep succeeds: drive, three competences with one
+// CE each, one action.
+TEST(Shrinking, DeepSuccessShrinksToEightElements) {
+  for (const auto& [bits, seed] : runs({10, 11, 12}))
+      expectTiny(shrinkFalsehood(bits, seed, [](const PlanIndex& ix, const Observation& o) {
+                   for (const CycleObs& c : o.cycles)
+                     for (uint32_t comp : ix.competences()) {
+                       if (resultOf(c, comp) != SUCCESS) continue;
+                       // Depth: competences above it on the path of this cycle.
+                       int depth = 0;
+                       for (const Ev& e : c.evs)
+                         if (e.type == Ev::Monitor && e.m.event == Event::Executed &&
+                             e.m.kind == Kind::Competence)
+                           ++depth;
+                       if (depth >= 3) return false;
+                     }
+                   return true;
+                 }),
+                 8, 1);
+}
+
 // Generated plans reach every kind, comparator, mode and edge value.
 TEST(Generators, ReachEveryKindFieldAndEdge) {
+  // Generation is deterministic for fixed seeds, so a reduced-budget build
+  // (sanitizers, where this takes a minute) would only repeat the result.
+  if (budget(100) < 100) GTEST_SKIP() << "generator coverage is checked by the full-budget build";
   for (int bits : {8, 16}) {
     const uint32_t max = bits == 8 ? 0xFFu : 0xFFFFu;
     std::set<std::string> seen;
-    for (int i = 0; i < 3000; ++i) {
+    for (int i = 0; i < 1500; ++i) {
       const PlanSpec p = genPlan(bits)(rc::Random(static_cast<uint64_t>(i) * 7919u + 17u), i % 101).value();
-      const ScenarioSpec s = genScenario(p)(rc::Random(static_cast<uint64_t>(i) + 99u), i % 101).value();
+      const ScenarioSpec s = genScenario(bits)(rc::Random(static_cast<uint64_t>(i) + 99u), i % 101).value();
       std::string error;
-      ASSERT_TRUE(loadCore(p, error) != nullptr) << error << planText(p);
       int depth = 0;
       for (const DriveSpec& d : p.drives) depth = std::max(depth, p.depthOf(p.resolve(d.child, 5)));
       for (const NodeSpec& n : p.nodes) {
@@ -169,11 +202,23 @@ TEST(Generators, ReachEveryKindFieldAndEdge) {
         if (k > 1 && c >= p.actions.size()) seen.insert("shared child");
       if (p.idMode == 1) seen.insert("IDs from MAX down");
       if (p.idMode == 2) seen.insert("scattered IDs");
-      for (const Step& st : s.steps) {
-        if (st.type == Step::Action) seen.insert(std::string("action result ") + "FSPE"[st.b & 3]);
-        if (st.type == Step::Timers) seen.insert("timers");
-        if (st.type == Step::Sense) seen.insert("sense");
-        if (st.type == Step::Cycle && st.a == 0) seen.insert("cycle 0");
+      host::Scenario sc;
+      ASSERT_TRUE(parseScenarioSpec(p, s, sc, error)) << error;
+      std::map<int32_t, std::set<int64_t>> thresholds;  // sense ID -> t - h - 1 ... t + h + 1 seen
+      for (const host::Directive& d : sc.directives) {
+        if (d.type == host::Directive::Action) seen.insert(std::string("action result ") + "FSPE"[d.b & 3]);
+        if (d.type == host::Directive::Timers) seen.insert(d.a > 3 ? "timers > 3" : "timers");
+        if (d.type == host::Directive::Cycle && d.a == 0) seen.insert("cycle 0");
+        if (d.type != host::Directive::Sense) continue;
+        seen.insert("sense");
+        for (const DriveSpec& dr : p.drives) {
+          const ReleaserSpec& r = dr.releaser;
+          if (p.senseOf(r) != d.a || r.hysteresis <= 0) continue;
+          if (d.b == r.value - r.hysteresis - 1) seen.insert("sense t-h-1");
+          if (d.b == r.value - r.hysteresis) seen.insert("sense t-h");
+          if (d.b == r.value + 1) seen.insert("sense t+1");
+          if (d.b == r.value + r.hysteresis + 1) seen.insert("sense t+h+1");
+        }
       }
     }
     for (const char* want :
@@ -184,7 +229,8 @@ TEST(Generators, ReachEveryKindFieldAndEdge) {
           "drive priority 1", "drive priority MAX", "interval", "ramp with urgency", "ramp without urgency",
           "negative drive hysteresis", "drive flex hysteresis", "equal drive priorities", "shared child",
           "IDs from MAX down", "scattered IDs", "action result S", "action result F", "action result P",
-          "action result E", "timers", "sense", "cycle 0"})
+          "action result E", "timers", "timers > 3", "sense", "sense t-h-1", "sense t-h", "sense t+1", "sense t+h+1",
+          "cycle 0"})
       EXPECT_TRUE(seen.count(want)) << bits << "-bit plans never have: " << want;
   }
 }

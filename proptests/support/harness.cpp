@@ -5,14 +5,15 @@ namespace instinct::prop {
 void runCoreProperty(int bits, Checker check, int defaultCases) {
   checkProperty(
       [bits, check] {
-        const PlanSpec plan = *genPlan(bits);
-        const ScenarioSpec scenario = *genScenario(plan);
+        const Generated g = *genCase(bits);
+        const PlanSpec& plan = g.plan;
+        const ScenarioSpec& scenario = g.scenario;
         Case kase(plan, scenario);
         std::string error;
         std::unique_ptr<LoadedCore> core = loadCore(plan, error);
         if (!core) kase.fail("generator: the plan loads", error);
         host::Scenario s;
-        if (!parseScenarioSpec(scenario, bits, s, error)) kase.fail("generator: the scenario parses", error);
+        if (!parseScenarioSpec(plan, scenario, s, error)) kase.fail("generator: the scenario parses", error);
         const Observation obs = core->run(s, true);
         const PlanIndex ix(core->desc());
         check(Observed{kase, ix, obs, *core, s});

@@ -205,9 +205,9 @@ std::unique_ptr<LoadedCore> loadCore(const PlanSpec& plan, std::string& error) {
   return l;
 }
 
-bool parseScenarioSpec(const ScenarioSpec& s, int bits, host::Scenario& out, std::string& error) {
+bool parseScenarioSpec(const PlanSpec& plan, const ScenarioSpec& s, host::Scenario& out, std::string& error) {
   host::Diagnostics d;
-  if (host::parseScenario(scenarioText(s), "generated.scenario", bits, out, d)) return true;
+  if (host::parseScenario(scenarioText(plan, s), "generated.scenario", plan.bits, out, d)) return true;
   for (const auto& x : d) error += x.str() + "\n";
   return false;
 }

@@ -111,6 +111,7 @@ class LoadedCore {
 // Loads the plan's text through host::HostPlanner (strict). Null, with the
 // diagnostics in `error`, when it does not load (a generator bug).
 std::unique_ptr<LoadedCore> loadCore(const PlanSpec& plan, std::string& error);
-bool parseScenarioSpec(const ScenarioSpec& s, int bits, host::Scenario& out, std::string& error);
+// The scenario resolved against the plan, through the real scenario parser.
+bool parseScenarioSpec(const PlanSpec& plan, const ScenarioSpec& s, host::Scenario& out, std::string& error);
 
 }  // namespace instinct::prop

@@ -45,7 +45,7 @@ void Case::fail(const std::string& rule, const std::string& detail) const {
   std::filesystem::create_directories(folder, ec);
   {
     std::ofstream(base + ".inst") << planText(plan_);
-    std::ofstream(base + ".scenario") << scenarioText(scenario_);
+    std::ofstream(base + ".scenario") << scenarioText(plan_, scenario_);
   }
   std::ostringstream m;
   m << rule << " broken: " << detail << "\n  plan and scenario written to " << base << ".inst / .scenario"
