@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <sstream>
 
+#include "instinct/host/trace.h"
 #include "support/harness.h"
 
 namespace instinct::prop {
@@ -59,8 +61,11 @@ void deoResume(const Observed& o) {
                  "cycle " << cy.number << ": competence " << c << " stored CE " << x
                           << " but the first CE it looked at was " << (touched.empty() ? 0 : touched[0]) << "\n"
                           << o.obs.cycleText(cy));
+      cover("a competence resumed at its stored CE");
+      if (o.ix.useOR(c) && touched.size() > 1) cover("an OR resume tried a sibling in the same cycle");
       const uint32_t child = o.ix.child(x);
       const bool reflex = o.ix.kind(child) == Kind::ActionPattern && st(cy.before, child).current != 0;
+      if (reflex) cover("a CE resumed its running pattern");
       if (reflex)
         PROP_CHECK(o.kase, rule, !sensedIn(cy, x) && executedIn(cy, x),
                    "cycle " << cy.number << ": CE " << x << " resumes a running pattern " << child
@@ -124,6 +129,9 @@ void apReflex(const Observed& o) {
                           << o.obs.cycleText(cy));
       const int r = resultOf(cy, expect);
       const size_t k = static_cast<size_t>(std::find(sorted.begin(), sorted.end(), expect) - sorted.begin());
+      if (cur) cover("a pattern resumed at its stored APE");
+      if (r == SUCCESS && k + 1 < sorted.size()) cover("a pattern moved on to its next APE");
+      if ((r == FAIL || r == ERROR) && k > 0) cover("a pattern ended at a failure after a success");
       PROP_CHECK(o.kase, rule, k < sorted.size(),
                  "cycle " << cy.number << ": pattern " << p << " stored APE " << expect << " of order MAX");
       uint32_t wantCurrent = 0;
@@ -146,6 +154,7 @@ void apReflex(const Observed& o) {
       const uint32_t child = o.ix.child(x), c = o.ix.parent(x);
       if (o.ix.kind(child) != Kind::ActionPattern) continue;
       if (st(cy.before, c).current != x || st(cy.before, child).current == 0 || !executedIn(cy, c)) continue;
+      cover("the CE above a running pattern ran again");
       PROP_CHECK(o.kase, rule, !sensedIn(cy, x) && executedIn(cy, x),
                  "cycle " << cy.number << ": CE " << x << " is above running pattern " << child
                           << " but its releaser was checked (or it did not run)\n"
@@ -228,6 +237,7 @@ void competenceGroups(const Observed& o) {
                               << idList(checked) << " of " << idList(expected) << " and ended "
                               << statusName(cr) << "\n"
                               << o.obs.cycleText(cy));
+        if (checked.size() > 1) cover("entering a competence passed over an unreleased CE");
         runs[c] = Run{x != 0, x, {}};
       } else {
         const uint32_t p = o.ix.priority(cur);
@@ -282,6 +292,9 @@ void competenceGroups(const Observed& o) {
             if (o.ix.priority(y) == p && better(y, next)) next = y;
           if (next) want = IN_PROGRESS;
         }
+        if (r == SUCCESS && next && o.ix.priority(next) > p) cover(orMode ? "an OR competence moved up a group after one success" : "an AND competence climbed to the next group");
+        if (r == SUCCESS && next && o.ix.priority(next) == p) cover("an AND competence moved on within a group");
+        if ((r == FAIL || r == ERROR) && orMode && next) cover("an OR competence moved to a sibling after a failure");
         PROP_CHECK(o.kase, rule, cr == want && st(cy.after, c).current == next,
                    "cycle " << cy.number << ": " << (orMode ? "OR" : "AND") << " competence " << c << " ran CE "
                             << x << " (priority " << p << ") -> " << statusName(r) << "; expected it to end "
@@ -318,6 +331,9 @@ void competenceGroups(const Observed& o) {
           const bool due = y == run.entryCE || (q >= pe && q != max);
           if (due && std::count(run.successes.begin(), run.successes.end(), y) != 1) missing.push_back(y);
         }
+        std::set<uint32_t> groups;
+        for (uint32_t y : run.successes) groups.insert(o.ix.priority(y));
+        if (groups.size() > 1) cover("an AND competence reached its goal through two or more groups");
         PROP_CHECK(o.kase, rule, missing.empty(),
                    "cycle " << cy.number << ": AND competence " << c << " reached its goal (entered at CE "
                             << run.entryCE << ") but CEs " << idList(missing)
@@ -360,7 +376,9 @@ void retries(const Observed& o) {
         if (n > 0 && absorbed[x] < n) {
           ++absorbed[x];
           want = IN_PROGRESS;
+          cover("a CE absorbed a failure");
         } else {
+          if (n > 0) cover("a CE gave up after its retries");
           absorbed[x] = 0;
         }
       }
@@ -463,6 +481,14 @@ void latching(const Observed& o) {
                        : latchedBefore ? " (drive NOT_RUNNING: starts unlatched, t as is)" : " (unlatched: t as is)";
       }
       const bool released = executedIn(cy, owner);
+      if (rel.comparator == CMP_GT || rel.comparator == CMP_LT) {
+        const bool plain = rel.comparator == CMP_GT ? v > t : v < t;
+        const bool widened = rel.comparator == CMP_GT ? v > t - h : v < t + h;
+        if (latched && plain != widened)
+          cover(interrupted ? "flexLatchHysteresis decided a check under an INTERRUPTED drive"
+                            : "hysteresis decided a check of a latched releaser");
+        if (latchedBefore && !latched && plain != widened) cover("a NOT_RUNNING drive started unlatched");
+      }
       PROP_CHECK(o.kase, rule, released == want,
                  "cycle " << cy.number << ": releaser of " << host::kindName(e.m.kind) << " " << owner << " read "
                           << v << " under drive " << drive << " (" << host::driveStatusName(status) << "), " << why
@@ -525,7 +551,10 @@ void rampingAndFrequency(const Observed& o) {
             uint64_t p = std::min<uint64_t>(max, uint64_t{b.runtimePriority} + o.ix.rampIncrement(d));
             how = "ramp: " + std::to_string(b.runtimePriority) + " + " + std::to_string(o.ix.rampIncrement(d));
             const uint32_t urg = o.ix.urgencyMultiplier(d);
+            cover("a drive ramped");
+            if (uint64_t{b.runtimePriority} + o.ix.rampIncrement(d) > max) cover("ramping saturated at MAX");
             if (b.latched && urg) {
+              if (p * urg / 32) cover("urgency added to a latched drive's priority");
               p = std::min<uint64_t>(max, p + p * urg / 32);
               how += ", latched: + p*" + std::to_string(urg) + "/32";
             }
@@ -559,6 +588,7 @@ void rampingAndFrequency(const Observed& o) {
       const uint32_t k = o.ix.interval(d);
       const bool running = b.status == DriveStatus::Running;
       const bool checked = sensedIn(cy, d);
+      if (!running && b.intervalCounter != 0 && o.ix.interval(d)) cover("a drive waited for its interval");
       if (!running && b.intervalCounter != 0)
         PROP_CHECK(o.kase, freq, !checked && !executedIn(cy, d),
                    "cycle " << cy.number << ": drive " << d << " is " << host::driveStatusName(b.status)
@@ -569,6 +599,7 @@ void rampingAndFrequency(const Observed& o) {
                    "cycle " << cy.number << ": drive " << d << " (interval " << k << ") entered again after "
                             << sinceEntry[d] << " timer units\n"
                             << o.obs.cycleText(cy));
+        if (entered[d]) cover("a drive with an interval entered again");
         entered[d] = true;
         sinceEntry[d] = 0;
       }
@@ -581,6 +612,7 @@ void rampingAndFrequency(const Observed& o) {
                           << o.obs.cycleText(cy));
       const bool reset = d == ran && statusOf(cy.result) == SUCCESS && o.ix.rampInterval(d) != 0;
       const uint32_t wantPriority = reset ? b.priority : b.runtimePriority;
+      if (reset && b.priority != b.runtimePriority) cover("a ramped drive went back to its priority on success");
       PROP_CHECK(o.kase, ramp, a.runtimePriority == wantPriority && a.rampCounter == b.rampCounter,
                  "cycle " << cy.number << ": drive " << d << (reset ? " succeeded with a ramp: runtime priority "
                                                                     : " runtime priority ")
@@ -623,6 +655,7 @@ void actionCalls(const Observed& o) {
                  "cycle " << cy.number << ": Action " << a << " called with CHECK " << e.check
                           << " but its previous call " << (lastInProgress[a] ? "was" : "was not") << " in progress\n"
                           << o.obs.cycleText(cy));
+      if (e.check) cover("an action was polled with CHECK 1");
       lastInProgress[a] = statusOf(e.result) == IN_PROGRESS;
       PROP_CHECK(o.kase, rule, resultOf(cy, a) == statusOf(e.result),
                  "cycle " << cy.number << ": Action " << a << " returned " << statusName(resultOf(cy, a))
@@ -669,6 +702,7 @@ void driveSelection(const Observed& o) {
         continue;
       }
       const ElementState& b = st(cy.before, d);
+      cover("selection passed over a drive waiting for its interval");
       PROP_CHECK(o.kase, rule, b.status != DriveStatus::Running && b.intervalCounter != 0,
                  "cycle " << cy.number << ": drive " << d << " (runtime priority " << b.runtimePriority << ", "
                           << host::driveStatusName(b.status) << ", interval counter " << b.intervalCounter
@@ -700,6 +734,7 @@ void driveSelection(const Observed& o) {
         want = DriveStatus::NotRunning;  // gated out or not released (step 6)
       else if (ran && b == DriveStatus::Running)
         want = DriveStatus::Interrupted;
+      if (want == DriveStatus::Interrupted && b == DriveStatus::Running) cover("a RUNNING drive was interrupted");
       PROP_CHECK(o.kase, rule, a == want,
                  "cycle " << cy.number << ": drive " << d << " went " << host::driveStatusName(b) << " -> "
                           << host::driveStatusName(a) << ", expected " << host::driveStatusName(want) << "\n"
@@ -745,6 +780,69 @@ void determinism(const Observed& o) {
                         << o.obs.cycles[i].after.diff(off.cycles[i].after, "events on", "events off"));
 }
 
+// ---------------------------------------------------------------------------
+// Monitor flags (SPEC §10): with some global flags and the plan's `M N`
+// element flags, the monitor receives exactly the events of the all-flags
+// run whose global or element flag is set (for sense: the releaser owner's),
+// in the same order; the calls and the state, counters included, are the
+// same.
+void monitorFlags(const Observed& o) {
+  const char* rule = "Monitor flags (SPEC §10)";
+  const uint8_t global = static_cast<uint8_t>(*uniform(0, 63));
+  std::map<uint32_t, uint8_t> flags;  // from the plan's M N lines, the last one winning
+  {
+    std::istringstream in(planText(o.kase.plan()));
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream w(line);
+      std::vector<std::string> t;
+      for (std::string x; w >> x;) t.push_back(x);
+      if (!t.empty() && t[0] == "PLAN") t.erase(t.begin());
+      if (t.size() != 9 || t[0] != "M" || t[1] != "N") continue;
+      uint8_t f = 0;
+      for (int b = 0; b < 6; ++b) f = static_cast<uint8_t>(f | ((t[3 + static_cast<size_t>(b)] == "1") << b));
+      flags[static_cast<uint32_t>(std::stoul(t[2]))] = f;
+    }
+  }
+  std::string error;
+  std::unique_ptr<LoadedCore> again = loadCore(o.kase.plan(), error);
+  PROP_CHECK(o.kase, rule, again != nullptr, error);
+  const Observation part = again->run(o.scenario, true, global);
+  PROP_CHECK(o.kase, rule, part.cycles.size() == o.obs.cycles.size(), "cycle counts differ");
+  auto text = [](const Ev& e) {
+    std::ostringstream s;
+    if (e.type == Ev::Read) s << "read " << e.id << " " << e.value;
+    if (e.type == Ev::Call) s << "call " << e.id << " " << e.value << " " << e.check;
+    if (e.type == Ev::Monitor)
+      s << "event " << host::eventName(e.m.event) << " " << host::kindName(e.m.kind) << " " << e.m.id << " "
+        << e.m.senseID << " " << e.m.value;
+    return s.str();
+  };
+  for (size_t i = 0; i < part.cycles.size(); ++i) {
+    std::vector<std::string> want, got;
+    for (const Ev& e : o.obs.cycles[i].evs) {
+      if (e.type == Ev::Monitor) {
+        auto it = flags.find(e.m.id);
+        const uint8_t f = static_cast<uint8_t>(global | (it == flags.end() ? 0 : it->second));
+        if (!(f & eventBit(e.m.event))) continue;
+      }
+      want.push_back(text(e));
+    }
+    for (const Ev& e : part.cycles[i].evs) got.push_back(text(e));
+    if (want.size() < o.obs.cycles[i].evs.size()) cover("some events were not delivered");
+    if (!flags.empty() && global != kAllEvents) cover("element flags delivered events");
+    size_t k = 0;
+    while (k < want.size() && k < got.size() && want[k] == got[k]) ++k;
+    PROP_CHECK(o.kase, rule, want == got,
+               "cycle " << i + 1 << " with global flags " << int{global} << ": expected '"
+                        << (k < want.size() ? want[k] : "<nothing>") << "', got '"
+                        << (k < got.size() ? got[k] : "<nothing>") << "' (entry " << k + 1 << ")\n"
+                        << o.obs.cycleText(o.obs.cycles[i]));
+    PROP_CHECK(o.kase, "Monitor flags: counters count regardless of flags (SPEC §10)",
+               part.cycles[i].after == o.obs.cycles[i].after,
+               "cycle " << i + 1 << ": states differ\n" << o.obs.cycles[i].after.diff(part.cycles[i].after, "all flags", "some flags"));
+  }
+}
+
 }  // namespace
 
 // Default case counts (per ID width) for the Release budget; see README.md.
@@ -761,5 +859,6 @@ INSTINCT_CORE_PROPERTY(RampingAndFrequency, rampingAndFrequency, 6000)
 INSTINCT_CORE_PROPERTY(OneActionPerCycle, actionCalls, 6000)
 INSTINCT_CORE_PROPERTY(DriveSelection, driveSelection, 6000)
 INSTINCT_CORE_PROPERTY(Determinism, determinism, 3000)
+INSTINCT_CORE_PROPERTY(MonitorFlags, monitorFlags, 3000)
 
 }  // namespace instinct::prop

@@ -84,6 +84,15 @@ struct PlanSpec {
   uint32_t idSeed = 0;
   bool keepUnreachable = false;  // false: elements no drive reaches are left out
   bool childrenFirst = false;    // line layout: actions and nodes before drives
+  bool planPrefix = false;       // every line as `PLAN ...`, as the Instinct Server sends it
+  uint32_t slack = 0;            // R I reserves this many more of each kind than the plan uses
+  // `M N` lines after the elements: element (one of those written, modulo)
+  // and its six monitor flags (bit i: Event i).
+  struct MonitorSpec {
+    uint32_t pick = 0;
+    uint32_t flags = 0;
+  };
+  std::vector<MonitorSpec> monitor;
   std::vector<uint32_t> senses;     // sense IDs (0..MAX) the releasers use
   std::vector<uint32_t> actionIds;  // actionIDs (0..MAX) the actions use
   std::vector<ActionSpec> actions;  // at least one

@@ -75,7 +75,7 @@ rc::Gen<Step> stepGen(uint32_t max) {
         st.planA = *chooseIndex({8, 1}) == 0;
         st.pickA = static_cast<uint32_t>(*uniform(0, 15));
         st.a = static_cast<uint32_t>(*uniform(0, static_cast<int32_t>(max)));
-        st.planB = *chooseIndex({5, 2}) == 0;
+        st.planB = *chooseIndex({6, 1}) == 0;
         st.pickB = static_cast<uint32_t>(*uniform(0, 63));
         st.b = *choose<int32_t>({{3, uniform(-3, 3)}, {1, uniform(-32768, 32767)}});
         break;

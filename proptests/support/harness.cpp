@@ -5,6 +5,7 @@ namespace instinct::prop {
 void runCoreProperty(int bits, Checker check, int defaultCases) {
   checkProperty(
       [bits, check] {
+        beginCase();
         const Generated g = *genCase(bits);
         const PlanSpec& plan = g.plan;
         const ScenarioSpec& scenario = g.scenario;
@@ -17,6 +18,7 @@ void runCoreProperty(int bits, Checker check, int defaultCases) {
         const Observation obs = core->run(s, true);
         const PlanIndex ix(core->desc());
         check(Observed{kase, ix, obs, *core, s});
+        endCase();
       },
       defaultCases);
 }

@@ -86,7 +86,7 @@ namespace {
 template <class Id>
 class ObservingTarget : public host::TraceTarget {
  public:
-  ObservingTarget(host::HostPlanner<Id>& p, Observation& obs) : p_(p), obs_(obs) {
+  ObservingTarget(host::HostPlanner<Id>& p, Observation& obs, uint8_t flags) : p_(p), obs_(obs), flags_(flags) {
     env_.context = this;
     env_.readSense = [](void* c, uint16_t id) -> int16_t {
       auto* self = static_cast<ObservingTarget*>(c);
@@ -128,7 +128,7 @@ class ObservingTarget : public host::TraceTarget {
   void setEventMonitor(const Monitor* m) override {
     innerMonitor_ = m;
     p_.attachMonitor(m ? &monitor_ : nullptr);
-    p_.setGlobalMonitorFlags(m ? kAllEvents : 0);
+    p_.setGlobalMonitorFlags(m ? flags_ : 0);
   }
   Status runPlan() override {
     obs_.sequence.push_back({true, obs_.cycles.size()});
@@ -156,6 +156,7 @@ class ObservingTarget : public host::TraceTarget {
  private:
   host::HostPlanner<Id>& p_;
   Observation& obs_;
+  uint8_t flags_;
   Env inner_, env_;
   Monitor monitor_;
   const Monitor* innerMonitor_ = nullptr;
@@ -176,9 +177,9 @@ class Loaded : public LoadedCore {
     return false;
   }
   const host::PlanDesc& desc() const override { return p_.desc(); }
-  Observation run(const host::Scenario& s, bool events) override {
+  Observation run(const host::Scenario& s, bool events, uint8_t globalFlags) override {
     Observation obs;
-    ObservingTarget<Id> target(p_, obs);
+    ObservingTarget<Id> target(p_, obs, globalFlags);
     host::TraceOptions o;
     o.events = events;
     host::runScenario(target, s, o, [&](const std::string& l) { obs.trace.push_back(l); });

@@ -103,9 +103,9 @@ class LoadedCore {
  public:
   virtual ~LoadedCore() = default;
   virtual const host::PlanDesc& desc() const = 0;
-  // Runs the scenario and observes it; `events` attaches a monitor with all
-  // global flags (SPEC §13 --events).
-  virtual Observation run(const host::Scenario& s, bool events) = 0;
+  // Runs the scenario and observes it; `events` attaches a monitor with
+  // these global flags (all of them: SPEC §13 --events).
+  virtual Observation run(const host::Scenario& s, bool events, uint8_t globalFlags = kAllEvents) = 0;
 };
 
 // Loads the plan's text through host::HostPlanner (strict). Null, with the

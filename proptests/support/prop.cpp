@@ -1,8 +1,11 @@
 #include "support/prop.h"
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #ifndef INSTINCT_PROPTEST_PERCENT
 #define INSTINCT_PROPTEST_PERCENT 100
@@ -36,6 +39,32 @@ std::string failureFolder() {
 std::string currentTestName() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   return info ? std::string(info->test_suite_name()) + "." + info->name() : std::string("property");
+}
+
+namespace {
+std::set<std::string>& caseSituations() {
+  static std::set<std::string> s;
+  return s;
+}
+std::map<std::string, int>& coverage() {
+  static std::map<std::string, int> c;
+  return c;
+}
+}  // namespace
+
+void cover(const std::string& situation) { caseSituations().insert(situation); }
+void beginCase() { caseSituations().clear(); }
+void endCase() {
+  for (const std::string& s : caseSituations()) ++coverage()[s];
+  caseSituations().clear();
+}
+
+std::string coverageReport(int cases) {
+  std::ostringstream s;
+  for (const auto& [what, n] : coverage())
+    s << "  covered in " << 100.0 * std::min(n, cases) / std::max(cases, 1) << "% of cases: " << what << "\n";
+  coverage().clear();
+  return s.str();
 }
 
 void Case::fail(const std::string& rule, const std::string& detail) const {

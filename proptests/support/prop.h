@@ -32,6 +32,14 @@ std::string reproduceMapToString(const std::unordered_map<std::string, Reproduce
 namespace instinct::prop {
 
 int budget(int defaultCases);
+
+// Coverage: a property calls cover("situation") when a case exercised the
+// situation its rule is about; after a passing run, the share of cases that
+// reached each is printed, so a run shows its rules were not vacuous.
+void cover(const std::string& situation);
+void beginCase();
+void endCase();
+std::string coverageReport(int cases);
 bool rcParamsSet(const char* key);
 std::string failureFolder();
 // "Suite.Test" of the running Google Test.
@@ -49,6 +57,7 @@ void checkProperty(Testable&& testable, int defaultCases) {
   if (result.template is<rc::detail::SuccessResult>()) {
     const auto& s = result.template get<rc::detail::SuccessResult>();
     std::cout << "OK, passed " << s.numSuccess << " cases (max_size " << params.maxSize << ")" << std::endl;
+    std::cout << coverageReport(s.numSuccess);
     if (!s.distribution.empty()) {
       rc::detail::printResultMessage(result, std::cout);
       std::cout << std::endl;
