@@ -38,7 +38,7 @@ target_compile_definitions(instinct_propsupport PRIVATE
   INSTINCT_EXE_PATH="$<TARGET_FILE:instinct>")
 instinct_warnings(instinct_propsupport)
 
-set(proptest_sources core_properties_test.cpp commands_state_test.cpp shrinking_test.cpp)
+set(proptest_sources core_properties_test.cpp commands_state_test.cpp plan_file_test.cpp shrinking_test.cpp)
 if(TARGET instinct_model)
   list(APPEND proptest_sources differential_test.cpp)
 else()
