@@ -82,8 +82,8 @@ PlanState snapshot(const Planner<Id>& p) {
       e.kind = kind;
       e.id = v.idOf(kind, i);
 #if INSTINCT_COUNTERS
-      e.executions = rt.counters[k][i].executions;
-      e.successes = rt.counters[k][i].successes;
+      e.executions = rt.counter(kind, i).executions;
+      e.successes = rt.counter(kind, i).successes;
 #endif
       switch (kind) {
         case Kind::Drive: {
@@ -97,9 +97,9 @@ PlanState snapshot(const Planner<Id>& p) {
           break;
         }
         case Kind::CompetenceElement:
-          e.ceState = static_cast<CEState>(rt.ces[i].flags & rtbits::kCEState);
-          e.latched = rt.ces[i].flags & rtbits::kCELatched;
-          e.retryCount = rt.ces[i].retryCount;
+          e.ceState = rt.ceState(i);
+          e.latched = rt.ceLatched(i);
+          e.retryCount = rt.retry[i];
           break;
         case Kind::Competence: {
           const Id c = rt.competenceCurrent[i];
@@ -113,12 +113,13 @@ PlanState snapshot(const Planner<Id>& p) {
         }
         case Kind::ActionPatternElement: {
           // Implicit in the core: the elements before `current` in its run.
-          const Id parent = static_cast<Id>(rd<RamMem>(v.ape(i)->parent));
+          Id parent = 0;
+          while (parent + 1u < v.n(Kind::ActionPattern) && i >= v.endAPE(parent)) ++parent;
           const Id c = rt.patternCurrent[parent];
           e.apeState = c && i < c - 1 ? APEState::Succeeded : APEState::NotTested;
           break;
         }
-        case Kind::Action: e.checkForComplete = (rt.checkForComplete[i >> 3] >> (i & 7)) & 1; break;
+        case Kind::Action: e.checkForComplete = rt.checkForCompleteOf(i); break;
       }
       out.elements[e.id] = e;
     }

@@ -311,7 +311,8 @@ TEST(Image_Attach, RefusesCorruptedImages) {
   };
   const size_t drive0 = recordOffset(c, Kind::Drive, 0);
   const size_t ce0 = recordOffset(c, Kind::CompetenceElement, 0);
-  const size_t comp0 = recordOffset(c, Kind::Competence, 0);
+  // The nodes' firsts close the image: patterns', then competences'.
+  const size_t firstC0 = good.size() - c[Kind::Competence];
   const uint8_t handles = static_cast<uint8_t>(c[Kind::Action] + c[Kind::ActionPattern] + c[Kind::Competence]);
   const Corruption cases[] = {
       {"magic", [](std::vector<uint8_t>& i) { i[0] = 'X'; }},
@@ -327,10 +328,9 @@ TEST(Image_Attach, RefusesCorruptedImages) {
          i[4 + 2 * kindIndex(Kind::Drive)] = 0;
        }},
       {"drive child out of range", [=](std::vector<uint8_t>& i) { i[drive0 + 1] = handles; }},
-      {"CE child out of range", [=](std::vector<uint8_t>& i) { i[ce0 + 2] = 0xFF; }},
-      {"CE parent wrong", [=](std::vector<uint8_t>& i) { i[ce0 + 1] = 1; }},
-      {"CEs not sorted by priority", [=](std::vector<uint8_t>& i) { i[ce0 + 3] = 0; }},
-      {"competence first wrong", [=](std::vector<uint8_t>& i) { i[comp0 + 2] = 1; }},
+      {"CE child out of range", [=](std::vector<uint8_t>& i) { i[ce0 + 1] = 0xFF; }},
+      {"CEs not sorted by priority", [=](std::vector<uint8_t>& i) { i[ce0 + 2] = 0; }},
+      {"first competence's run not at 0", [=](std::vector<uint8_t>& i) { i[firstC0] = 1; }},
   };
   for (const Corruption& k : cases) {
     SCOPED_TRACE(k.what);
@@ -359,7 +359,7 @@ TEST(Image_Attach, RefusesACycle) {
   Loaded<> source(kSmall);
   std::vector<uint8_t> img = imageOf(source.host);
   const Counts<uint8_t> c = source.core().counts();
-  img[recordOffset(c, Kind::CompetenceElement, 1) + 2] =
+  img[recordOffset(c, Kind::CompetenceElement, 1) + 1] =
       static_cast<uint8_t>(c[Kind::Action] + c[Kind::ActionPattern] + 0);
   Attached<uint8_t> a;
   EXPECT_FALSE(a.attach(img));

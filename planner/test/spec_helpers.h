@@ -54,7 +54,7 @@ struct Loaded {
   bool driveLatched(uint16_t id) { return (drive(id).flags & rtbits::kDriveLatched) != 0; }
   unsigned runtimePriority(uint16_t id) { return drive(id).runtimePriority; }
   unsigned retryCount(uint16_t id) {
-    return core().runtime().ces[index(id, Kind::CompetenceElement)].retryCount;
+    return core().runtime().retry[index(id, Kind::CompetenceElement)];
   }
   void setRuntimePriority(uint16_t id, Id p) {
     core().engine().setRuntimeDrivePriority(index(id, Kind::Drive), p);

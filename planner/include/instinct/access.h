@@ -64,10 +64,22 @@ Id highestElementId(const PlanView<Id, Mem>& v) {
   return best;
 }
 
-// Fields of one element in command order. In linked form references hold
-// indices and handles; they are turned back into IDs here.
+// The ID of the node a linked CE or APE sits under.
 template <class Id, class Mem>
-void describeElement(const PlanView<Id, Mem>& v, Kind k, Id index, bool linked, ElementFields& out) {
+Id parentIdOf(const PlanView<Id, Mem>& v, Kind k, Id index) {
+  const bool ces = k == Kind::CompetenceElement;
+  Wide<Id> j = ces ? v.n(Kind::ActionPattern) : 0;
+  const Wide<Id> to = ces ? v.nodes() : v.n(Kind::ActionPattern);
+  while (j + 1 < to && index >= v.nodeEnd(j)) ++j;
+  return v.nodeId(j);
+}
+
+// Fields of one element in command order. In linked form references hold
+// handles and the parent is implied; they are turned back into IDs here. In
+// build form `buildParent` points at a CE's or APE's parent ID.
+template <class Id, class Mem>
+void describeElement(const PlanView<Id, Mem>& v, Kind k, Id index, bool linked, const uint8_t* buildParent,
+                     ElementFields& out) {
   const char* spec = fieldSpec(k);
   const uint8_t* p = v.record(k, index);
   out.kind = k;
@@ -75,143 +87,89 @@ void describeElement(const PlanView<Id, Mem>& v, Kind k, Id index, bool linked, 
   for (;;) {
     const char t = static_cast<char>(flashByte(spec + out.n));
     if (!t) break;
-    const uint8_t w = fieldWidth<Id>(t);
-    uint16_t x = w == 1 ? Mem::u8(p) : Mem::u16(p);
-    if (linked && t == 'r') x = v.idOf(v.childKind(static_cast<Id>(x)), v.childIndex(static_cast<Id>(x)));
-    if (linked && t == 'p')
-      x = v.idOf(k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern, static_cast<Id>(x));
+    uint16_t x;
+    if (t == 'p') {
+      x = buildParent ? readId<Id, RamMem>(buildParent) : parentIdOf(v, k, index);
+    } else {
+      const uint8_t w = fieldWidth<Id>(t);
+      x = w == 1 ? Mem::u8(p) : Mem::u16(p);
+      if (linked && t == 'r') x = v.idOf(v.childKind(static_cast<Id>(x)), v.childIndex(static_cast<Id>(x)));
+      p += w;
+    }
     out.f[out.n++] = x;
-    p += w;
   }
 }
 
-// Acyclicity (SPEC §12) on a linked plan, by peeling: a pattern or competence
-// whose children are all actions or already peeled gets its nesting level
-// (1 + the deepest child's). Whatever cannot be peeled lies on a cycle or
-// leads into one; a second, backward peel drops those that only lead into
-// one, and each remaining element that can reach itself is reported. Uses the runtime's
-// current-element slots as scratch, so the runtime must be reset afterwards.
-// Returns the deepest nesting level over all drives, or 0 if there is a cycle.
+// Acyclicity (SPEC §12) on a linked plan, by peeling: a node (pattern or
+// competence) whose children are all actions or already peeled gets its
+// nesting level, 1 + its deepest child's. If some node cannot be peeled, it
+// lies on a cycle or leads into one: each that can reach itself is
+// reported. The nodes' current-element slots serve as scratch, so the
+// runtime must be reset afterwards. Returns 1 + the deepest level below any
+// drive, or 0 if there is a cycle.
 template <class Id, class Mem>
 Id peelPlan(const PlanView<Id, Mem>& v, Runtime<Id>& rt, const ProblemSink& report) {
-  const Id nP = v.n(Kind::ActionPattern), nC = v.n(Kind::Competence);
-  Id* slotP = rt.patternCurrent;
-  Id* slotC = rt.competenceCurrent;
-  for (Id i = 0; i < nP; ++i) slotP[i] = 0;
-  for (Id i = 0; i < nC; ++i) slotC[i] = 0;
-  auto slotOf = [&](Id h) -> Id* {
-    const Kind k = v.childKind(h);
-    return k == Kind::Action ? nullptr : k == Kind::ActionPattern ? &slotP[v.childIndex(h)] : &slotC[v.childIndex(h)];
-  };
-  // Level of a node from its children [first, end), or 0 if a child is unknown.
-  auto levelOf = [&](bool pattern, Id node) -> Id {
-    const Id first = pattern ? v.firstAPE(node) : v.firstCE(node);
-    const Id end = pattern ? v.endAPE(node) : v.endCE(node);
+  const Wide<Id> nodes = v.nodes();
+  const Id nA = v.n(Kind::Action);
+  Id* level = rt.patternCurrent;  // one per node, patterns then competences
+  for (Wide<Id> j = 0; j < nodes; ++j) level[j] = 0;
+  // With `mark` 0: node j's level from its children, 0 while one is unknown.
+  // With a mark: gives every unpeeled child that mark instead; returns
+  // whether any was newly marked.
+  auto visit = [&](Wide<Id> j, Id mark) -> Id {
+    const Kind k = v.childKindOfNode(j);
     Id deepest = 0;
-    for (Id e = first; e < end; ++e) {
-      const Id h = static_cast<Id>(pattern ? rd<Mem>(v.ape(e)->child) : rd<Mem>(v.ce(e)->child));
-      const Id* s = slotOf(h);
-      if (!s) continue;
-      if (*s == 0 || *s == IdTraits<Id>::kMax) return 0;
-      if (*s > deepest) deepest = *s;
-    }
-    return static_cast<Id>(deepest + 1);
-  };
-  bool changed = true;
-  uint32_t left = static_cast<uint32_t>(nP) + nC;
-  while (changed) {
-    changed = false;
-    for (uint8_t pass = 0; pass < 2; ++pass) {
-      const bool pattern = pass == 0;
-      Id* slot = pattern ? slotP : slotC;
-      for (Id i = 0; i < (pattern ? nP : nC); ++i) {
-        if (slot[i]) continue;
-        const Id level = levelOf(pattern, i);
-        if (level) {
-          slot[i] = level;
-          changed = true;
-          --left;
+    bool marked = false;
+    for (Id e = v.nodeFirst(j), end = v.nodeEnd(j); e < end; ++e) {
+      const Id h = v.childOf(k, e);
+      if (h < nA) continue;
+      Id& l = level[h - nA];
+      if (mark) {
+        if (l == 0) {
+          l = mark;
+          marked = true;
         }
+      } else if (l == 0 || l > deepest) {
+        if (l == 0) return 0;
+        deepest = l;
       }
     }
+    return mark ? static_cast<Id>(marked) : static_cast<Id>(deepest + 1);
+  };
+  Wide<Id> left = nodes;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Wide<Id> j = 0; j < nodes; ++j)
+      if (!level[j] && (level[j] = visit(j, 0)) != 0) {
+        changed = true;
+        --left;
+      }
   }
   if (left == 0) {
     Id deepest = 0;
     for (Id d = 0; d < v.n(Kind::Drive); ++d) {
-      const Id* s = slotOf(static_cast<Id>(rd<Mem>(v.drive(d)->child)));
-      const Id level = s ? *s : 0;
-      if (level > deepest) deepest = level;
+      const Id h = v.childOf(Kind::Drive, d);
+      if (h >= nA && level[h - nA] > deepest) deepest = level[h - nA];
     }
     return static_cast<Id>(deepest + 1);
   }
-  // Backward peel: an unresolved node that no unresolved node points at is
-  // not on a cycle; mark it kMax (levels never reach kMax when a cycle exists).
-  auto pointedAt = [&](Id* target) -> bool {
-    for (uint8_t pass = 0; pass < 2; ++pass) {
-      const bool pattern = pass == 0;
-      const Id* slot = pattern ? slotP : slotC;
-      for (Id i = 0; i < (pattern ? nP : nC); ++i) {
-        if (slot[i] != 0) continue;
-        const Id first = pattern ? v.firstAPE(i) : v.firstCE(i);
-        const Id end = pattern ? v.endAPE(i) : v.endCE(i);
-        for (Id e = first; e < end; ++e) {
-          const Id h = static_cast<Id>(pattern ? rd<Mem>(v.ape(e)->child) : rd<Mem>(v.ce(e)->child));
-          if (slotOf(h) == target) return true;
-        }
-      }
+  // What is left reaches a cycle. Node j is on one when the unpeeled nodes
+  // it reaches include itself: mark them (levels stay below kMark: a level
+  // counts distinct nodes, each with a child element of its own ID).
+  const Id kMark = static_cast<Id>(IdTraits<Id>::kMax);
+  for (Wide<Id> j = 0; j < nodes; ++j) {
+    if (level[j]) continue;
+    for (bool grew = visit(j, kMark) != 0; grew;) {
+      grew = false;
+      for (Wide<Id> m = 0; m < nodes; ++m)
+        if (level[m] == kMark && visit(m, kMark)) grew = true;
     }
-    return false;
-  };
-  changed = true;
-  while (changed) {
-    changed = false;
-    for (uint8_t pass = 0; pass < 2; ++pass) {
-      const bool pattern = pass == 0;
-      Id* slot = pattern ? slotP : slotC;
-      for (Id i = 0; i < (pattern ? nP : nC); ++i)
-        if (slot[i] == 0 && !pointedAt(&slot[i])) {
-          slot[i] = IdTraits<Id>::kMax;
-          changed = true;
-        }
-    }
-  }
-  // What is left lies on a cycle or between two cycles: report only the
-  // elements that reach themselves. A search from each marks the left
-  // elements it reaches with kMark (levels stay far below it: a level is at
-  // most the number of patterns and competences, and each of those needs a
-  // child element with an ID of its own, so there are fewer than kMax/2).
-  const Id kMark = static_cast<Id>(IdTraits<Id>::kMax - 1);
-  auto markChildren = [&](bool pattern, Id node) -> bool {
-    bool marked = false;
-    const Id first = pattern ? v.firstAPE(node) : v.firstCE(node);
-    const Id end = pattern ? v.endAPE(node) : v.endCE(node);
-    for (Id e = first; e < end; ++e) {
-      Id* s = slotOf(static_cast<Id>(pattern ? rd<Mem>(v.ape(e)->child) : rd<Mem>(v.ce(e)->child)));
-      if (s && *s == 0) {
-        *s = kMark;
-        marked = true;
-      }
-    }
-    return marked;
-  };
-  for (uint8_t pass = 0; pass < 2; ++pass) {
-    const bool pattern = pass == 0;
-    const Kind k = pattern ? Kind::ActionPattern : Kind::Competence;
-    const Id* slot = pattern ? slotP : slotC;
-    for (Id i = 0; i < (pattern ? nP : nC); ++i) {
-      if (slot[i] != 0) continue;
-      for (bool grew = markChildren(pattern, i); grew;) {
-        grew = false;
-        for (uint8_t q = 0; q < 2; ++q)
-          for (Id j = 0; j < (q == 0 ? nP : nC); ++j)
-            if ((q == 0 ? slotP : slotC)[j] == kMark && markChildren(q == 0, j)) grew = true;
-      }
-      const bool onCycle = slot[i] == kMark;
-      for (Id j = 0; j < nP; ++j)
-        if (slotP[j] == kMark) slotP[j] = 0;
-      for (Id j = 0; j < nC; ++j)
-        if (slotC[j] == kMark) slotC[j] = 0;
-      if (onCycle) report(Problem{ProblemCode::Cycle, k, v.idOf(k, i), 0, 0});
+    const bool onCycle = level[j] == kMark;
+    for (Wide<Id> m = 0; m < nodes; ++m)
+      if (level[m] == kMark) level[m] = 0;
+    if (onCycle) {
+      const bool pattern = v.nodeIsPattern(j);
+      report(Problem{ProblemCode::Cycle, pattern ? Kind::ActionPattern : Kind::Competence, v.nodeId(j), 0, 0});
     }
   }
   return 0;

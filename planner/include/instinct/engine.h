@@ -79,12 +79,12 @@ class Engine {
   Status execPattern(Id p);
   Status execAPE(Id e);
   Status execAction(Id a);
-  Id findNextCE(Id first, Id end, uint32_t minPriority, bool notReleasedToo) const;
+  Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const;
 
   // Counters and events. They compile to nothing when switched off.
   void executed(Kind k, Id i) {
 #if INSTINCT_COUNTERS
-    ++rt_->counters[kindIndex(k)][i].executions;
+    ++rt_->counter(k, i).executions;
 #endif
     emit(Event::Executed, k, i);
   }
@@ -92,7 +92,7 @@ class Engine {
   void finished(Kind k, Id i, Status r) {
     static const uint8_t kEventOf[4] = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
 #if INSTINCT_COUNTERS
-    if (statusOf(r) == SUCCESS) ++rt_->counters[kindIndex(k)][i].successes;
+    if (statusOf(r) == SUCCESS) ++rt_->counter(k, i).successes;
 #endif
     emit(static_cast<Event>(kEventOf[statusOf(r)]), k, i);
   }
@@ -105,16 +105,17 @@ class Engine {
   }
 #if INSTINCT_MONITOR
   void emitSlow(Event e, Kind k, Id i, uint16_t senseID, int16_t value) {
-    if (!((rt_->globalFlags | rt_->monitorFlags[kindIndex(k)][i]) & eventBit(e))) return;
+    if (!((rt_->globalFlags | rt_->monitorFlagsOf(k, i)) & eventBit(e))) return;
     MonitorEvent ev{e, k, plan_->idOf(k, i), i, senseID, value};
     monitor_->onEvent(monitor_->context, ev);
   }
 #endif
 
-  CEState ceState(Id ce) const { return static_cast<CEState>(rt_->ces[ce].flags & rtbits::kCEState); }
+  CEState ceState(Id ce) const { return rt_->ceState(ce); }
   void setCEState(Id ce, CEState s) {
-    uint8_t& f = rt_->ces[ce].flags;
-    f = static_cast<uint8_t>((f & ~rtbits::kCEState) | static_cast<uint8_t>(s));
+    uint8_t& f = rt_->ceFlags[ce >> 1];
+    const uint8_t shift = (ce & 1) * 4;
+    f = static_cast<uint8_t>((f & ~(rtbits::kCEState << shift)) | (static_cast<uint8_t>(s) << shift));
   }
   Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_->ce(ce)->priority)); }
   void clearCompetence(Id first, Id end) {
@@ -215,9 +216,9 @@ void Engine<Id, Mem>::processTimers(uint16_t t) {
     s.rampCounter = static_cast<Id>(s.rampCounter > t ? s.rampCounter - t : 0);
     if (s.rampCounter != 0) continue;
     s.rampCounter = rampInterval;
-    uint32_t p = static_cast<uint32_t>(s.runtimePriority) + rd<Mem>(rec->rampIncrement);
+    Wide<Id> p = static_cast<Wide<Id>>(static_cast<Wide<Id>>(s.runtimePriority) + rd<Mem>(rec->rampIncrement));
     if (p > kMax) p = kMax;
-    const uint32_t urgency = rd<Mem>(rec->urgencyMultiplier);
+    const Wide<Id> urgency = rd<Mem>(rec->urgencyMultiplier);
     if ((s.flags & rtbits::kDriveLatched) && urgency != 0) {
       p += p * urgency / 32u;
       if (p > kMax) p = kMax;
@@ -289,16 +290,16 @@ Status Engine<Id, Mem>::execCE(Id ce) {
   executed(Kind::CompetenceElement, ce);
   const CERec<Id>* rec = plan_->ce(ce);
   Status r = execChild(static_cast<Id>(rd<Mem>(rec->child)));
-  CERt<Id>& s = rt_->ces[ce];
+  Id& retryCount = rt_->retry[ce];
   if (statusOf(r) == SUCCESS) {
-    s.retryCount = 0;
+    retryCount = 0;
   } else if (statusOf(r) == FAIL) {
     const Id limit = static_cast<Id>(rd<Mem>(rec->retryLimit));
-    if (limit > 0 && s.retryCount < limit) {
-      ++s.retryCount;
+    if (limit > 0 && retryCount < limit) {
+      ++retryCount;
       r = withStatus(r, IN_PROGRESS);
     } else {
-      s.retryCount = 0;
+      retryCount = 0;
     }
   }
   finished(Kind::CompetenceElement, ce, r);
@@ -359,7 +360,8 @@ bool Engine<Id, Mem>::releases(Id ce) {
   const CERec<Id>* rec = plan_->ce(ce);
   const int32_t h = driveStatus_ == DriveStatus::Interrupted ? rd<Mem>(rec->flexHysteresis)
                                                              : rd<Mem>(rec->hysteresis);
-  return checkReleaser(rt_->ces[ce].flags, rtbits::kCELatched, static_cast<Id>(rd<Mem>(rec->senseID)),
+  return checkReleaser(rt_->ceFlags[ce >> 1], static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)),
+                       static_cast<Id>(rd<Mem>(rec->senseID)),
                        rd<Mem>(rec->comparator), static_cast<int16_t>(rd<Mem>(rec->senseValue)), h,
                        Kind::CompetenceElement, ce) == SUCCESS;
 }
@@ -369,7 +371,7 @@ bool Engine<Id, Mem>::releases(Id ce) {
 // priority MAX (quirk). The run is sorted highest priority first, so scan it
 // from the end and stop at the first group above a candidate's.
 template <class Id, class Mem>
-Id Engine<Id, Mem>::findNextCE(Id first, Id end, uint32_t minPriority, bool notReleasedToo) const {
+Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const {
   Id found = end;
   Id foundPriority = 0;
   for (Id i = end; i > first;) {

@@ -3,20 +3,20 @@
 //
 // Layout (little-endian): 'I' 'P', format version, ID width in bytes, six
 // 16-bit element counts in Kind order, the 16-bit plan ID, then each kind's
-// records in Kind order, in linked form (plan.h).
+// records in Kind order, in linked form, then the nodes' firsts (plan.h).
 #pragma once
 #include "planner.h"
 
 namespace instinct {
 
-constexpr uint8_t kImageVersion = 1;
+constexpr uint8_t kImageVersion = 2;
 constexpr size_t kImageHeaderBytes = 18;
 
 template <class Id>
 size_t imageBytes(const Counts<Id>& c) {
   size_t n = kImageHeaderBytes;
   for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(c.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
-  return n;
+  return n + (static_cast<size_t>(c[Kind::ActionPattern]) + c[Kind::Competence]) * sizeof(Id);
 }
 
 // Writes the image of a well-formed plan. Returns the bytes written, 0 when
@@ -43,6 +43,8 @@ size_t writeImage(Planner<Id>& p, uint8_t* out, size_t size) {
     const uint8_t* from = p.view().base[k];
     for (size_t i = 0; i < n; ++i) out[at++] = from[i];
   }
+  const size_t firsts = p.view().nodes() * sizeof(Id);
+  for (size_t i = 0; i < firsts; ++i) out[at++] = p.view().first[i];
   return at;
 }
 
@@ -73,7 +75,10 @@ class ImagePlanner {
   // RAM the runtime state of an image needs.
   static size_t runtimeBytesFor(const uint8_t* image, size_t size) {
     Counts<Id> c;
-    return imageCounts(image, size, c) ? Runtime<Id>::bytesFor(c) : 0;
+    return imageCounts(image, size, c) ? runtimeBytes(c) : 0;
+  }
+  static size_t runtimeBytes(const Counts<Id>& c) {
+    return Runtime<Id>::linkedBytes(c) + Runtime<Id>::persistentBytes(c);
   }
 
   // Runs `image` (size bytes in Mem's space) with runtime state in rtBuffer.
@@ -83,7 +88,8 @@ class ImagePlanner {
               const ProblemSink& problems = ProblemSink()) {
     View v;
     Counts<Id> c;
-    bool ok = imageCounts(image, size, c) && Runtime<Id>::bytesFor(c) <= rtSize;
+    // rtBuffer: the linked state (aligned for Id), then counters and flags.
+    bool ok = imageCounts(image, size, c) && runtimeBytes(c) <= rtSize;
     Runtime<Id> rt;
     if (ok) {
       const uint8_t* at = image + kImageHeaderBytes;
@@ -91,8 +97,10 @@ class ImagePlanner {
         v.base[k] = at;
         at += static_cast<size_t>(c.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
       }
+      v.first = at;
       v.count = c;
-      rt.carve(c, rtBuffer);
+      rt.carveLinked(c, rtBuffer);
+      rt.carvePersistent(c, rtBuffer + Runtime<Id>::linkedBytes(c));
       ok = structureOk(v);
     }
     if (!ok) {
@@ -102,7 +110,6 @@ class ImagePlanner {
     if (!peelPlan(v, rt, problems)) return false;
 #if INSTINCT_MONITOR
     rt.globalFlags = rt_.globalFlags;
-    rt.clearMonitorFlags(c);
 #endif
     view_ = v;
     rt_ = rt;
@@ -125,14 +132,14 @@ class ImagePlanner {
   void clear() {}
   Refusal add(const ElementFields&) { return Refusal::ReadOnly; }
   bool find(Id id, Kind& k, Id& i) const { return findElement(view_, id, k, i); }
-  void describe(Kind k, Id i, ElementFields& out) const { describeElement(view_, k, i, true, out); }
+  void describe(Kind k, Id i, ElementFields& out) const { describeElement(view_, k, i, true, nullptr, out); }
   Id highestId() const { return highestElementId(view_); }
   const Counts<Id>& counts() const { return view_.count; }
-  size_t bytesUsed() const { return Runtime<Id>::bytesFor(view_.count); }
+  size_t bytesUsed() const { return runtimeBytes(view_.count); }
   uint16_t planId() const { return planId_; }
   void setPlanId(uint16_t id) { planId_ = id; }
 #if INSTINCT_COUNTERS
-  ElementCounters counters(Kind k, Id i) const { return rt_.counters[kindIndex(k)][i]; }
+  ElementCounters counters(Kind k, Id i) const { return rt_.counter(k, i); }
 #endif
 #if INSTINCT_MONITOR
   void setMonitorFlags(Kind k, Id i, uint8_t flags) { rt_.setMonitorFlags(k, i, flags); }
@@ -150,35 +157,32 @@ class ImagePlanner {
   uint16_t planId_ = 0;
   bool attached_ = false;
 
-  // What the engine relies on: every reference in range, children grouped
-  // under their parent and sorted as the SPEC searches them, no empty
-  // competence or pattern, at least one drive.
+  // What the engine relies on: every child handle in range, each node's
+  // children one non-empty run right after the previous node's and sorted as
+  // the SPEC searches them, at least one drive.
   static bool structureOk(const View& v) {
-    const uint32_t handles = static_cast<uint32_t>(v.n(Kind::Action)) + v.n(Kind::ActionPattern) + v.n(Kind::Competence);
+    const Wide<Id> handles = static_cast<Wide<Id>>(v.n(Kind::Action) + v.nodes());
     if (v.n(Kind::Drive) == 0 || handles > kMax) return false;
     for (Id d = 0; d < v.n(Kind::Drive); ++d)
-      if (rd<Mem>(v.drive(d)->child) >= handles) return false;
-    for (uint8_t pass = 0; pass < 2; ++pass) {
-      const bool ces = pass == 0;
-      const Id nParents = ces ? v.n(Kind::Competence) : v.n(Kind::ActionPattern);
-      const Id nChildren = ces ? v.n(Kind::CompetenceElement) : v.n(Kind::ActionPatternElement);
-      if (nParents == 0 && nChildren != 0) return false;
-      for (Id p = 0; p < nParents; ++p) {
-        const uint32_t first = ces ? rd<Mem>(v.competence(p)->first) : rd<Mem>(v.pattern(p)->first);
-        if (first != (p == 0 ? 0u : static_cast<uint32_t>(ces ? v.endCE(static_cast<Id>(p - 1)) : v.endAPE(static_cast<Id>(p - 1)))))
-          return false;
-        const uint32_t end = ces ? v.endCE(p) : v.endAPE(p);
-        if (end <= first || end > nChildren) return false;
-        for (uint32_t e = first; e < end; ++e) {
-          const Id i = static_cast<Id>(e);
-          const uint32_t parent = ces ? rd<Mem>(v.ce(i)->parent) : rd<Mem>(v.ape(i)->parent);
-          const uint32_t child = ces ? rd<Mem>(v.ce(i)->child) : rd<Mem>(v.ape(i)->child);
-          if (parent != p || child >= handles) return false;
-          if (e > first) {
-            const uint32_t key = ces ? rd<Mem>(v.ce(i)->priority) : rd<Mem>(v.ape(i)->order);
-            const uint32_t prev = ces ? rd<Mem>(v.ce(static_cast<Id>(i - 1))->priority) : rd<Mem>(v.ape(static_cast<Id>(i - 1))->order);
-            if (ces ? key > prev : key < prev) return false;
-          }
+      if (v.childOf(Kind::Drive, d) >= handles) return false;
+    // Child elements with no node to sit under.
+    if ((v.n(Kind::ActionPattern) == 0 && v.n(Kind::ActionPatternElement) != 0) ||
+        (v.n(Kind::Competence) == 0 && v.n(Kind::CompetenceElement) != 0))
+      return false;
+    for (Wide<Id> j = 0; j < v.nodes(); ++j) {
+      const bool pattern = v.nodeIsPattern(j);
+      const Kind k = v.childKindOfNode(j);
+      // Runs are back to back, so each is non-empty iff the firsts rise.
+      const Wide<Id> first = v.nodeFirst(j), end = v.nodeEnd(j);
+      if ((j == 0 || j == v.n(Kind::ActionPattern)) && first != 0) return false;
+      if (end <= first || end > v.n(k)) return false;
+      for (Wide<Id> e = first; e < end; ++e) {
+        const Id i = static_cast<Id>(e);
+        if (v.childOf(k, i) >= handles) return false;
+        if (e > first) {
+          const Id key = readId<Id, Mem>(v.record(k, i) + 2 * sizeof(Id));
+          const Id prev = readId<Id, Mem>(v.record(k, static_cast<Id>(i - 1)) + 2 * sizeof(Id));
+          if (pattern ? key < prev : key > prev) return false;
         }
       }
     }

@@ -1,16 +1,20 @@
 // The immutable plan: one fixed-size record per element, one array per kind,
 // and a read-only view over them that reads through a Mem policy.
 //
-// Linked form (what the engine runs, and what a binary image holds):
-// - CE records are grouped by parent competence, each group sorted by
-//   priority (highest first), plan order on ties; APE records are grouped by
-//   parent pattern, sorted by order (lowest first), plan order on ties. So a
-//   competence's or pattern's children are one contiguous run, already in
-//   the order the SPEC searches them.
+// Records hold what the plan says about an element except its parent: CEs
+// and APEs are kept grouped under their parent, so the parent is where the
+// record sits, not a field. The linked form (what the engine runs, and what a
+// binary image holds):
+// - "nodes" are the patterns then the competences: node j is pattern j for
+//   j < nAP, competence j - nAP after that. `first[j]` is the index of node
+//   j's first child element (APE or CE); its children are one contiguous run
+//   up to the next node's first (or the end of the array).
+// - CE runs are sorted by priority (highest first), APE runs by order (lowest
+//   first), plan order on ties: the order the SPEC searches them.
 // - `child` holds a child handle: an index into [Actions | Patterns |
-//   Competences]; `parent` holds the parent's index in its kind's array;
-//   Competence and ActionPattern `first` hold the index of their first child.
-// In build form (while a plan is being added to), references hold IDs.
+//   Competences], so handle h is node h - nA when it is not an action.
+// While a plan is being added to (build form), `child` holds the child's ID
+// and the planner keeps each CE's and APE's parent ID aside (planner.h).
 #pragma once
 #include "port.h"
 #include "types.h"
@@ -31,12 +35,11 @@ template <class Id>
 struct CompetenceRec {
   FId<Id> id;
   F8 useOR;
-  FId<Id> first;
 };
 
 template <class Id>
 struct CERec {
-  FId<Id> id, parent, child, priority, retryLimit, senseID;
+  FId<Id> id, child, priority, retryLimit, senseID;
   F8 comparator;
   F16 senseValue;  // signed
   FId<Id> hysteresis, flexHysteresis;
@@ -44,12 +47,12 @@ struct CERec {
 
 template <class Id>
 struct PatternRec {
-  FId<Id> id, first;
+  FId<Id> id;
 };
 
 template <class Id>
 struct APERec {
-  FId<Id> id, parent, child, order;
+  FId<Id> id, child, order;
 };
 
 template <class Id>
@@ -58,7 +61,8 @@ struct ActionRec {
   F16 actionValue;  // signed
 };
 
-// Record size per kind, indexed by Kind.
+// Record size per kind, indexed by Kind. Every record starts with the
+// element's ID; Drive, CE and APE records continue with `child`.
 template <class Id>
 struct RecordSize {
   static constexpr uint8_t of(Kind k) {
@@ -73,19 +77,44 @@ struct RecordSize {
 
 static_assert(sizeof(DriveRec<uint8_t>) == 16, "drive record, 8-bit IDs");
 static_assert(sizeof(DriveRec<uint16_t>) == 23, "drive record, 16-bit IDs");
-static_assert(sizeof(CERec<uint8_t>) == 11, "CE record, 8-bit IDs");
-static_assert(sizeof(CERec<uint16_t>) == 19, "CE record, 16-bit IDs");
-static_assert(sizeof(CompetenceRec<uint8_t>) == 3, "competence record");
-static_assert(sizeof(PatternRec<uint8_t>) == 2, "pattern record");
-static_assert(sizeof(APERec<uint8_t>) == 4, "APE record");
+static_assert(sizeof(CERec<uint8_t>) == 10, "CE record, 8-bit IDs");
+static_assert(sizeof(CERec<uint16_t>) == 17, "CE record, 16-bit IDs");
+static_assert(sizeof(CompetenceRec<uint8_t>) == 2, "competence record");
+static_assert(sizeof(PatternRec<uint8_t>) == 1, "pattern record");
+static_assert(sizeof(APERec<uint8_t>) == 3, "APE record");
 static_assert(sizeof(ActionRec<uint8_t>) == 4, "action record");
 
-// A read-only view of a linked plan. `base` pointers are addresses in the
+// Counts over several kinds (nodes, handles, global element numbers): 16 bits
+// hold 6 x 255 elements, 16-bit IDs need 32. Keeps AVR code 16-bit.
+template <class Id>
+struct WideOf {
+  using type = uint32_t;
+};
+template <>
+struct WideOf<uint8_t> {
+  using type = uint16_t;
+};
+template <class Id>
+using Wide = typename WideOf<Id>::type;
+
+// Reads an ID-wide little-endian value.
+template <class Id, class Mem>
+inline Id readId(const uint8_t* p) {
+  return static_cast<Id>(sizeof(Id) == 1 ? Mem::u8(p) : Mem::u16(p));
+}
+template <class Id>
+inline void writeId(uint8_t* p, uint16_t v) {
+  p[0] = static_cast<uint8_t>(v);
+  if (sizeof(Id) == 2) p[1] = static_cast<uint8_t>(v >> 8);
+}
+
+// A read-only view of a linked plan. `base` and `first` are addresses in the
 // Mem policy's address space (RAM, flash or EEPROM).
 template <class Id, class Mem = RamMem>
 struct PlanView {
   using Traits = IdTraits<Id>;
   const uint8_t* base[kKinds] = {};
+  const uint8_t* first = nullptr;  // ID-wide, one per node
   Counts<Id> count = {};
 
   Id n(Kind k) const { return count[k]; }
@@ -98,9 +127,6 @@ struct PlanView {
   const CompetenceRec<Id>* competence(Id i) const {
     return reinterpret_cast<const CompetenceRec<Id>*>(base[kindIndex(Kind::Competence)]) + i;
   }
-  const PatternRec<Id>* pattern(Id i) const {
-    return reinterpret_cast<const PatternRec<Id>*>(base[kindIndex(Kind::ActionPattern)]) + i;
-  }
   const APERec<Id>* ape(Id i) const {
     return reinterpret_cast<const APERec<Id>*>(base[kindIndex(Kind::ActionPatternElement)]) + i;
   }
@@ -110,25 +136,39 @@ struct PlanView {
   const uint8_t* record(Kind k, Id i) const {
     return base[kindIndex(k)] + static_cast<size_t>(i) * RecordSize<Id>::of(k);
   }
-  // Every record starts with its element ID.
-  Id idOf(Kind k, Id i) const { return static_cast<Id>(rd<Mem>(*reinterpret_cast<const FId<Id>*>(record(k, i)))); }
+  Id idOf(Kind k, Id i) const { return readId<Id, Mem>(record(k, i)); }
+  // The child handle of a Drive, CE or APE record.
+  Id childOf(Kind k, Id i) const { return readId<Id, Mem>(record(k, i) + sizeof(Id)); }
+
+  // Nodes: patterns, then competences.
+  Wide<Id> nodes() const { return static_cast<Wide<Id>>(n(Kind::ActionPattern)) + n(Kind::Competence); }
+  bool nodeIsPattern(Wide<Id> j) const { return j < n(Kind::ActionPattern); }
+  Kind childKindOfNode(Wide<Id> j) const {
+    return nodeIsPattern(j) ? Kind::ActionPatternElement : Kind::CompetenceElement;
+  }
+  Id nodeFirst(Wide<Id> j) const { return readId<Id, Mem>(first + j * sizeof(Id)); }
+  // One past node j's last child element.
+  Id nodeEnd(Wide<Id> j) const {
+    const Wide<Id> next = j + 1;
+    if (next == n(Kind::ActionPattern)) return n(Kind::ActionPatternElement);
+    if (next == nodes()) return n(Kind::CompetenceElement);
+    return nodeFirst(next);
+  }
+  Id nodeId(Wide<Id> j) const {
+    return nodeIsPattern(j) ? idOf(Kind::ActionPattern, static_cast<Id>(j))
+                            : idOf(Kind::Competence, static_cast<Id>(j - n(Kind::ActionPattern)));
+  }
 
   // Children of competence c are CEs [firstCE(c), endCE(c)); likewise patterns.
-  Id firstCE(Id c) const { return static_cast<Id>(rd<Mem>(competence(c)->first)); }
-  Id endCE(Id c) const {
-    return static_cast<Id>(c + 1 < n(Kind::Competence) ? rd<Mem>(competence(c + 1)->first)
-                                                       : n(Kind::CompetenceElement));
-  }
-  Id firstAPE(Id p) const { return static_cast<Id>(rd<Mem>(pattern(p)->first)); }
-  Id endAPE(Id p) const {
-    return static_cast<Id>(p + 1 < n(Kind::ActionPattern) ? rd<Mem>(pattern(p + 1)->first)
-                                                          : n(Kind::ActionPatternElement));
-  }
+  Id firstCE(Id c) const { return nodeFirst(static_cast<Wide<Id>>(n(Kind::ActionPattern)) + c); }
+  Id endCE(Id c) const { return nodeEnd(static_cast<Wide<Id>>(n(Kind::ActionPattern)) + c); }
+  Id firstAPE(Id p) const { return nodeFirst(p); }
+  Id endAPE(Id p) const { return nodeEnd(p); }
 
   // A child handle names an Action, a Pattern or a Competence.
   Kind childKind(Id h) const {
     return h < n(Kind::Action) ? Kind::Action
-           : static_cast<uint32_t>(h) < static_cast<uint32_t>(n(Kind::Action)) + n(Kind::ActionPattern)
+           : static_cast<Wide<Id>>(h) < static_cast<Wide<Id>>(n(Kind::Action)) + n(Kind::ActionPattern)
                ? Kind::ActionPattern
                : Kind::Competence;
   }

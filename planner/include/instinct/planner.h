@@ -10,6 +10,16 @@
 #include "access.h"
 #include "engine.h"
 
+// Hosts may give the planner an ID directory (PlannerConfig::idKind/idIndex)
+// for constant-time lookups in large plans; robots scan, and leave the code out.
+#ifndef INSTINCT_ID_DIRECTORY
+#if defined(__AVR__)
+#define INSTINCT_ID_DIRECTORY 0
+#else
+#define INSTINCT_ID_DIRECTORY 1
+#endif
+#endif
+
 namespace instinct {
 
 // Why a command or an add was refused. None means accepted.
@@ -57,18 +67,33 @@ class Planner {
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
-  // Bytes of buffer needed to reserve the given capacities.
+  // Bytes of buffer needed to reserve the given capacities. The buffer holds
+  // the linked state (which, while a plan is being built, holds the CEs' and
+  // APEs' parent IDs instead), then counters and monitor flags, then the
+  // plan records.
   static size_t bytesFor(const Counts<Id>& cap) {
-    return recordBytes(cap) + Runtime<Id>::bytesFor(cap);
+    return unionBytes(cap) + Runtime<Id>::persistentBytes(cap) + recordBytes(cap);
   }
   static size_t recordBytes(const Counts<Id>& cap) {
     size_t n = 0;
     for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
-    return alignUp(n, 2 * sizeof(void*));
+    return n;
+  }
+  static size_t firstBytes(const Counts<Id>& cap) {
+    return (static_cast<size_t>(cap[Kind::ActionPattern]) + cap[Kind::Competence]) * sizeof(Id);
+  }
+  static size_t scratchBytes(const Counts<Id>& cap) {
+    return (static_cast<size_t>(cap[Kind::ActionPatternElement]) + cap[Kind::CompetenceElement]) * sizeof(Id);
+  }
+  // Node firsts, then the larger of the linked state and the parent IDs.
+  static size_t unionBytes(const Counts<Id>& cap) {
+    const size_t linked = Runtime<Id>::linkedBytes(cap), scratch = scratchBytes(cap);
+    return firstBytes(cap) + alignUp(linked > scratch ? linked : scratch, sizeof(Id));
   }
 
   // R I: clear the plan and reserve room for cap elements of each kind.
   // Refused with NoRoom, the plan unchanged, when the memory is too small.
+  // The buffer must be aligned for Id.
   Refusal reserve(const Counts<Id>& cap) {
     const size_t need = bytesFor(cap);
     uint8_t* buf = cfg_.buffer;
@@ -80,27 +105,27 @@ class Planner {
     if (!buf || need > size) return Refusal::NoRoom;
     clear();
     cap_ = cap;
-    size_t at = 0;
+    const size_t u = unionBytes(cap);
+    union_ = buf;
+    view_.first = buf;
+    scratch_ = buf + u - scratchBytes(cap);
+    rt_.carvePersistent(cap, buf + u);
+    buf += u + Runtime<Id>::persistentBytes(cap);
     for (uint8_t k = 0; k < kKinds; ++k) {
-      view_.base[k] = buf + at;
-      at += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
+      view_.base[k] = buf;
+      buf += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
     }
-    rt_.carve(cap, buf + recordBytes(cap));
-#if INSTINCT_MONITOR
-    rt_.clearMonitorFlags(cap);
-#endif
     return Refusal::None;
   }
 
   // R C: clear the plan and its room. Global monitor flags stay.
   void clear() {
+#if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind)
       for (uint8_t k = 0; k < kKinds; ++k)
         for (Id i = 0; i < view_.count.n[k]; ++i) cfg_.idKind[view_.idOf(static_cast<Kind>(k), i)] = 0;
-    for (uint8_t k = 0; k < kKinds; ++k) {
-      view_.count.n[k] = 0;
-      cap_.n[k] = 0;
-    }
+#endif
+    for (uint8_t k = 0; k < kKinds; ++k) view_.count.n[k] = cap_.n[k] = 0;
 #if INSTINCT_MONITOR
     rt_.flaggedElements = 0;
 #endif
@@ -119,42 +144,51 @@ class Planner {
     if (find(static_cast<Id>(e.f[0]), ok, oi)) return Refusal::DuplicateId;
     if (linked_) unlink();
     const Id index = view_.count.n[k];
-    uint8_t* p = const_cast<uint8_t*>(view_.record(e.kind, index));
+    uint8_t* p = rec(e.kind, index);
     const char* spec = fieldSpec(e.kind);
     for (uint8_t i = 0; i < e.n; ++i) {
-      const uint8_t w = fieldWidth<Id>(static_cast<char>(flashByte(spec + i)));
+      const char t = static_cast<char>(flashByte(spec + i));
+      if (t == 'p') {
+        writeId<Id>(parentSlot(e.kind, index), e.f[i]);
+        continue;
+      }
       p[0] = static_cast<uint8_t>(e.f[i]);
-      if (w == 2) p[1] = static_cast<uint8_t>(e.f[i] >> 8);
-      p += w;
+      if (fieldWidth<Id>(t) == 2) p[1] = static_cast<uint8_t>(e.f[i] >> 8);
+      p += fieldWidth<Id>(t);
     }
-    if (e.kind == Kind::Competence || e.kind == Kind::ActionPattern)
-      for (uint8_t i = 0; i < sizeof(Id); ++i) *p++ = 0;  // `first`, set by link
 #if INSTINCT_MONITOR
-    rt_.monitorFlags[k][index] = 0;
+    rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(rt_.base[k] + index), 0);
 #endif
 #if INSTINCT_COUNTERS
-    rt_.counters[k][index] = ElementCounters{0, 0};  // D C before the first check
+    rt_.counter(e.kind, index) = ElementCounters{0, 0};  // D C before the first check
 #endif
     ++view_.count.n[k];
+#if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind) {
       cfg_.idKind[e.f[0]] = static_cast<uint8_t>(k + 1);
       cfg_.idIndex[e.f[0]] = index;
     }
+#endif
     changed_ = true;
     return Refusal::None;
   }
 
   bool find(Id id, Kind& kind, Id& index) const {
+#if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind) {
       if (!cfg_.idKind[id]) return false;
       kind = static_cast<Kind>(cfg_.idKind[id] - 1);
       index = cfg_.idIndex[id];
       return true;
     }
+#endif
     return findElement(view_, id, kind, index);
   }
 
-  void describe(Kind k, Id index, ElementFields& out) const { describeElement(view_, k, index, linked_, out); }
+  void describe(Kind k, Id index, ElementFields& out) const {
+    const bool hasParent = k == Kind::CompetenceElement || k == Kind::ActionPatternElement;
+    describeElement(view_, k, index, linked_, !linked_ && hasParent ? parentSlot(k, index) : nullptr, out);
+  }
   Id highestId() const { return highestElementId(view_); }
   const Counts<Id>& counts() const { return view_.count; }
   const Counts<Id>& capacity() const { return cap_; }
@@ -165,11 +199,11 @@ class Planner {
   bool readOnly() const { return false; }
 
 #if INSTINCT_COUNTERS
-  ElementCounters counters(Kind k, Id index) const { return rt_.counters[kindIndex(k)][index]; }
+  ElementCounters counters(Kind k, Id index) const { return rt_.counter(k, index); }
 #endif
 #if INSTINCT_MONITOR
   void setMonitorFlags(Kind k, Id index, uint8_t flags) { rt_.setMonitorFlags(k, index, flags); }
-  uint8_t monitorFlags(Kind k, Id index) const { return rt_.monitorFlags[kindIndex(k)][index]; }
+  uint8_t monitorFlags(Kind k, Id index) const { return rt_.monitorFlagsOf(k, index); }
   void setGlobalMonitorFlags(uint8_t flags) { rt_.globalFlags = flags; }
   uint8_t globalMonitorFlags() const { return rt_.globalFlags; }
 #endif
@@ -185,8 +219,12 @@ class Planner {
     changed_ = false;
     wellFormed_ = false;
     if (linked_) unlink();
-    if (!checkReferences()) return false;
-    toLinked();
+    if (!resolve(false)) return false;
+    resolve(true);
+    group(Kind::ActionPatternElement);
+    group(Kind::CompetenceElement);
+    linked_ = true;
+    rt_.carveLinked(view_.count, union_ + firstBytes(cap_));
     depth_ = peelPlan(view_, rt_, cfg_.problems);
     if (!depth_) {
       unlink();
@@ -221,6 +259,8 @@ class Planner {
   Runtime<Id> rt_;
   Engine<Id, RamMem> engine_;
   Counts<Id> cap_ = {};
+  uint8_t* union_ = nullptr;
+  uint8_t* scratch_ = nullptr;  // build form: parent IDs of APEs, then of CEs
   uint16_t planId_ = 0;
   Id depth_ = 0;
   bool linked_ = false;
@@ -228,136 +268,133 @@ class Planner {
   bool wellFormed_ = false;
 
   uint8_t* rec(Kind k, Id i) { return const_cast<uint8_t*>(view_.record(k, i)); }
-  // Field at byte offset `off` of a record, ID wide.
-  Id getId(Kind k, Id i, uint8_t off) const {
-    return static_cast<Id>(sizeof(Id) == 1 ? view_.record(k, i)[off] : RamMem::u16(view_.record(k, i) + off));
+  uint8_t* parentSlot(Kind k, Id i) const {
+    const size_t at = k == Kind::ActionPatternElement ? i : static_cast<size_t>(cap_[Kind::ActionPatternElement]) + i;
+    return scratch_ + at * sizeof(Id);
   }
-  void setId(Kind k, Id i, uint8_t off, Id v) {
-    uint8_t* p = rec(k, i) + off;
-    p[0] = static_cast<uint8_t>(v);
-    if (sizeof(Id) == 2) p[1] = static_cast<uint8_t>(v >> 8);
-  }
-  static constexpr uint8_t kParentOff = sizeof(Id);      // CE and APE
-  static constexpr uint8_t kChildOff = 2 * sizeof(Id);   // CE and APE
-  static constexpr uint8_t kDriveChildOff = sizeof(Id);  // Drive
-  static constexpr uint8_t kSortKeyOff = 3 * sizeof(Id);  // CE priority, APE order
+  uint8_t* firstSlot(Wide<Id> node) { return union_ + node * sizeof(Id); }
 
-  uint8_t childOffset(Kind k) const { return k == Kind::Drive ? kDriveChildOff : kChildOff; }
-
-  bool checkReferences() {
+  // SPEC §12 references. The check pass reports each problem and counts
+  // every node's children (in the node firsts); the convert pass (on a plan
+  // that passed) turns parents into node numbers and children into handles.
+  bool resolve(bool convert) {
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
       cfg_.problems(Problem{c, k, view_.idOf(k, i), field, ref});
       ok = false;
     };
-    if (view_.n(Kind::Drive) == 0) {
-      cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
-      ok = false;
+    const Wide<Id> nodes = view_.nodes();
+    if (!convert) {
+      if (view_.n(Kind::Drive) == 0) {
+        cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
+        ok = false;
+      }
+      for (Wide<Id> j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
     }
-    Id* childrenOfC = rt_.competenceCurrent;  // scratch: children per parent
-    Id* childrenOfP = rt_.patternCurrent;
-    for (Id i = 0; i < view_.n(Kind::Competence); ++i) childrenOfC[i] = 0;
-    for (Id i = 0; i < view_.n(Kind::ActionPattern); ++i) childrenOfP[i] = 0;
-    const Kind withChild[3] = {Kind::Drive, Kind::CompetenceElement, Kind::ActionPatternElement};
-    for (Kind k : withChild) {
+    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
+                                                         kindIndex(Kind::ActionPatternElement)};
+    for (uint8_t w = 0; w < 3; ++w) {
+      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      const bool isDrive = k == Kind::Drive;
       for (Id i = 0; i < view_.n(k); ++i) {
-        const Id child = getId(k, i, childOffset(k));
-        Kind ck = Kind::Action;
-        Id ci = 0;
-        if (!find(child, ck, ci))
-          problem(ProblemCode::MissingChild, k, i, k == Kind::Drive ? 2 : 3, child);
-        else if (ck != Kind::Action && ck != Kind::ActionPattern && ck != Kind::Competence)
-          problem(ProblemCode::WrongChildKind, k, i, k == Kind::Drive ? 2 : 3, child);
-        if (k == Kind::Drive) continue;
+        Kind fk = Kind::Action;
+        Id fi = 0;
+        uint8_t* childAt = rec(k, i) + sizeof(Id);
+        const Id child = readId<Id, RamMem>(childAt);
+        const bool found = find(child, fk, fi);
+        if (!found || kindIndex(fk) > kindIndex(Kind::Competence))
+          problem(found ? ProblemCode::WrongChildKind : ProblemCode::MissingChild, k, i, isDrive ? 2 : 3, child);
+        else if (convert)
+          writeId<Id>(childAt, view_.handleOf(fk, fi));
+        if (isDrive) continue;
         const Kind want = k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
-        const Id parent = getId(k, i, kParentOff);
-        Kind pk = Kind::Action;
-        Id pi = 0;
-        if (!find(parent, pk, pi))
-          problem(ProblemCode::MissingParent, k, i, 2, parent);
-        else if (pk != want)
-          problem(ProblemCode::WrongParentKind, k, i, 2, parent);
+        uint8_t* parentAt = parentSlot(k, i);
+        const Id parent = readId<Id, RamMem>(parentAt);
+        const bool parentFound = find(parent, fk, fi);
+        if (!parentFound || fk != want) {
+          problem(parentFound ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
+          continue;
+        }
+        const Wide<Id> node = want == Kind::Competence ? view_.n(Kind::ActionPattern) + fi : fi;
+        if (convert)
+          writeId<Id>(parentAt, static_cast<uint16_t>(node));
         else
-          ++(want == Kind::Competence ? childrenOfC : childrenOfP)[pi];
+          writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
       }
     }
-    for (Id i = 0; i < view_.n(Kind::Competence); ++i)
-      if (!childrenOfC[i]) problem(ProblemCode::EmptyCompetence, Kind::Competence, i, 0, 0);
-    for (Id i = 0; i < view_.n(Kind::ActionPattern); ++i)
-      if (!childrenOfP[i]) problem(ProblemCode::EmptyPattern, Kind::ActionPattern, i, 0, 0);
+    // Empty competences, then empty patterns.
+    if (!convert)
+      for (Wide<Id> m = view_.n(Kind::ActionPattern); m < nodes + view_.n(Kind::ActionPattern); ++m) {
+        const Wide<Id> j = static_cast<Wide<Id>>(m < nodes ? m : m - nodes);
+        if (!readId<Id, RamMem>(firstSlot(j))) {
+          const bool pattern = view_.nodeIsPattern(j);
+          problem(pattern ? ProblemCode::EmptyPattern : ProblemCode::EmptyCompetence,
+                  pattern ? Kind::ActionPattern : Kind::Competence,
+                  static_cast<Id>(pattern ? j : j - view_.n(Kind::ActionPattern)), 0, 0);
+        }
+      }
     return ok;
   }
 
-  // Build form -> linked form (plan.h). References are known to resolve.
-  void toLinked() {
-    Kind k = Kind::Action;
-    Id i = 0;
-    const Kind parentKinds[2][2] = {{Kind::CompetenceElement, Kind::Competence},
-                                    {Kind::ActionPatternElement, Kind::ActionPattern}};
-    for (const auto& pk : parentKinds) {
-      for (Id e = 0; e < view_.n(pk[0]); ++e) {
-        find(getId(pk[0], e, kParentOff), k, i);
-        setId(pk[0], e, kParentOff, i);
+  // Stable sort of CE (APE) records by parent node, then priority descending
+  // (order ascending), moving parents and monitor flags along; then the
+  // nodes' firsts.
+  void group(Kind k) {
+    const Id n = view_.n(k);
+    const uint8_t size = RecordSize<Id>::of(k);
+    const bool descending = k == Kind::CompetenceElement;
+    auto parent = [&](Id e) { return readId<Id, RamMem>(parentSlot(k, e)); };
+    auto key = [&](Id e) { return readId<Id, RamMem>(rec(k, e) + 2 * sizeof(Id)); };  // priority or order
+    for (Id i = 1; i < n; ++i)
+      for (Id j = i; j > 0; --j) {
+        const Id a = j, b = static_cast<Id>(j - 1);
+        const Id pa = parent(a), pb = parent(b);
+        if (pa > pb || (pa == pb && (descending ? key(a) <= key(b) : key(a) >= key(b)))) break;
+        swapBytes(rec(k, a), rec(k, b), size);
+        swapBytes(parentSlot(k, a), parentSlot(k, b), sizeof(Id));
+#if INSTINCT_MONITOR
+        const auto ga = static_cast<typename Runtime<Id>::G>(rt_.base[kindIndex(k)] + a);
+        const uint8_t fa = rt_.flagsAt(ga);
+        rt_.setFlagsAt(ga, rt_.flagsAt(static_cast<typename Runtime<Id>::G>(ga - 1)));
+        rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(ga - 1), fa);
+#endif
       }
-      groupChildren(pk[0], pk[1]);
+    const Wide<Id> from = descending ? view_.n(Kind::ActionPattern) : 0;
+    const Wide<Id> to = descending ? view_.nodes() : view_.n(Kind::ActionPattern);
+    Id e = 0;
+    for (Wide<Id> j = from; j < to; ++j) {
+      writeId<Id>(firstSlot(j), e);
+      while (e < n && parent(e) == j) ++e;
     }
-    const Kind withChild[3] = {Kind::Drive, Kind::CompetenceElement, Kind::ActionPatternElement};
-    for (Kind ek : withChild)
-      for (Id e = 0; e < view_.n(ek); ++e) {
-        find(getId(ek, e, childOffset(ek)), k, i);
-        setId(ek, e, childOffset(ek), view_.handleOf(k, i));
-      }
-    linked_ = true;
+#if INSTINCT_ID_DIRECTORY
+    if (cfg_.idIndex)
+      for (Id i = 0; i < n; ++i) cfg_.idIndex[view_.idOf(k, i)] = i;
+#endif
+  }
+  static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
+    for (uint8_t i = 0; i < n; ++i) {
+      const uint8_t t = a[i];
+      a[i] = b[i];
+      b[i] = t;
+    }
   }
 
   // Linked form -> build form.
   void unlink() {
-    const Kind withChild[3] = {Kind::Drive, Kind::CompetenceElement, Kind::ActionPatternElement};
-    for (Kind ek : withChild)
-      for (Id e = 0; e < view_.n(ek); ++e) {
-        const Id h = getId(ek, e, childOffset(ek));
-        setId(ek, e, childOffset(ek), view_.idOf(view_.childKind(h), view_.childIndex(h)));
-        if (ek == Kind::Drive) continue;
-        const Kind pk = ek == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
-        setId(ek, e, kParentOff, view_.idOf(pk, getId(ek, e, kParentOff)));
+    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
+                                                         kindIndex(Kind::ActionPatternElement)};
+    for (uint8_t w = 0; w < 3; ++w) {
+      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      for (Id i = 0; i < view_.n(k); ++i) {
+        const Id h = view_.childOf(k, i);
+        writeId<Id>(rec(k, i) + sizeof(Id), view_.idOf(view_.childKind(h), view_.childIndex(h)));
       }
-    linked_ = false;
-  }
-
-  // Stable sort of CE (APE) records by parent index, then priority
-  // descending (order ascending); plan order survives for equal keys. Then
-  // each parent's `first`. Monitor flags move with their records.
-  void groupChildren(Kind ek, Kind pk) {
-    const Id n = view_.n(ek);
-    const uint8_t size = RecordSize<Id>::of(ek);
-    const bool descending = ek == Kind::CompetenceElement;
-    auto before = [&](Id a, Id b) {  // strictly before
-      const Id pa = getId(ek, a, kParentOff), pb = getId(ek, b, kParentOff);
-      if (pa != pb) return pa < pb;
-      const Id ka = getId(ek, a, kSortKeyOff), kb = getId(ek, b, kSortKeyOff);
-      return descending ? ka > kb : ka < kb;
-    };
-    uint8_t tmp[32];  // larger than any record
-    for (Id i = 1; i < n; ++i) {
-      Id j = i;
-      while (j > 0 && before(i, static_cast<Id>(j - 1))) --j;
-      if (j == i) continue;
-      copyBytes(tmp, rec(ek, i), size);
-      for (Id m = i; m > j; --m) copyBytes(rec(ek, m), rec(ek, static_cast<Id>(m - 1)), size);
-      copyBytes(rec(ek, j), tmp, size);
-#if INSTINCT_MONITOR
-      uint8_t* flags = rt_.monitorFlags[kindIndex(ek)];
-      const uint8_t f = flags[i];
-      for (Id m = i; m > j; --m) flags[m] = flags[m - 1];
-      flags[j] = f;
-#endif
     }
-    for (Id e = n; e > 0; --e) setId(pk, getId(ek, static_cast<Id>(e - 1), kParentOff), sizeof(Id) + (pk == Kind::Competence), static_cast<Id>(e - 1));
-    if (cfg_.idKind)
-      for (Id e = 0; e < n; ++e) cfg_.idIndex[view_.idOf(ek, e)] = e;
-  }
-  static void copyBytes(uint8_t* to, const uint8_t* from, uint8_t n) {
-    for (uint8_t i = 0; i < n; ++i) to[i] = from[i];
+    for (Wide<Id> j = 0; j < view_.nodes(); ++j) {
+      const Kind k = view_.childKindOfNode(j);
+      for (Id e = view_.nodeFirst(j); e < view_.nodeEnd(j); ++e) writeId<Id>(parentSlot(k, e), view_.nodeId(j));
+    }
+    linked_ = false;
   }
 };
 

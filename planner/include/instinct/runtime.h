@@ -1,13 +1,22 @@
 // Runtime state: everything a plan cycle changes, kept apart from the plan so
 // the plan can live in flash or be shared by many agents. The caller owns the
-// memory; Runtime only lays its arrays out in a buffer it is given.
+// memory; Runtime only lays its arrays out in buffers it is given.
+//
+// Two parts:
+// - the linked state (drives, current elements, CE states, retries, ...),
+//   sized by the plan's element counts and set to its initial values by
+//   reset() whenever a plan is linked;
+// - the persistent state (counters and monitor flags), sized by capacity
+//   and indexed by a global element number (kind base + index): monitor
+//   flags are set while the plan is built and survive linking.
+// All structures are packed, so sizes are the same on every target.
 #pragma once
 #include "plan.h"
 
 namespace instinct {
 
 template <class Id>
-struct DriveRt {
+struct __attribute__((packed)) DriveRt {
   uint16_t intervalCounter;
   Id priority;         // settable by the host between cycles (SPEC §11)
   Id runtimePriority;  // ramped by processTimers (SPEC §9)
@@ -15,13 +24,7 @@ struct DriveRt {
   uint8_t flags;  // bits 0-1 DriveStatus, bit 2 releaser latched
 };
 
-template <class Id>
-struct CERt {
-  uint8_t flags;  // bits 0-2 CEState, bit 3 releaser latched
-  Id retryCount;
-};
-
-struct ElementCounters {
+struct __attribute__((packed)) ElementCounters {
   uint16_t executions;
   uint16_t successes;
 };
@@ -29,105 +32,154 @@ struct ElementCounters {
 namespace rtbits {
 constexpr uint8_t kDriveStatus = 0x03;
 constexpr uint8_t kDriveLatched = 0x04;
-constexpr uint8_t kCEState = 0x07;
+constexpr uint8_t kCEState = 0x07;  // in a CE's nibble
 constexpr uint8_t kCELatched = 0x08;
 }  // namespace rtbits
 
-// Rounds a byte offset up for a type's alignment (host structs are aligned).
-constexpr size_t alignUp(size_t n, size_t a) { return (n + a - 1) / a * a; }
+static_assert(sizeof(DriveRt<uint8_t>) == 6, "drive state, 8-bit IDs");
+static_assert(sizeof(DriveRt<uint16_t>) == 9, "drive state, 16-bit IDs");
+static_assert(sizeof(ElementCounters) == 4, "counters");
+
+// Rounds a byte count up to a multiple of a (a power of two).
+constexpr size_t alignUp(size_t n, size_t a) { return (n + a - 1) & ~(a - 1); }
 
 template <class Id>
 struct Runtime {
+  using G = Wide<Id>;
+
   DriveRt<Id>* drives = nullptr;
   Id* order = nullptr;  // drive indices by runtime priority, highest first, plan order on ties
-  CERt<Id>* ces = nullptr;
-  Id* competenceCurrent = nullptr;  // CE index + 1, 0 = none
-  Id* patternCurrent = nullptr;     // APE index + 1, 0 = none
+  // Current child element + 1 of each node (0 = none): patterns, then
+  // competences, in one array.
+  Id* patternCurrent = nullptr;
+  Id* competenceCurrent = nullptr;  // = patternCurrent + number of patterns
+  Id* retry = nullptr;              // per CE
+  uint8_t* ceFlags = nullptr;       // a nibble per CE: CEState, latched
   uint8_t* checkForComplete = nullptr;  // one bit per Action
+#if INSTINCT_COUNTERS || INSTINCT_MONITOR
+  G base[kKinds] = {};  // global number of each kind's first element
+#endif
 #if INSTINCT_COUNTERS
-  ElementCounters* counters[kKinds] = {};
+  ElementCounters* counters = nullptr;
 #endif
 #if INSTINCT_MONITOR
-  uint8_t* monitorFlags[kKinds] = {};
+  uint8_t* monitorFlags = nullptr;  // six bits per element, packed
   uint8_t globalFlags = 0;
-  uint16_t flaggedElements = 0;  // elements whose own flags are not all 0
+  G flaggedElements = 0;  // elements whose own flags are not all 0
 #endif
   Id running = 0;  // index + 1 of the one RUNNING drive, 0 = none
   uint8_t orderDirty = 1;
 
-  // Bytes needed for the given capacities (the layout of `carve`).
-  static size_t bytesFor(const Counts<Id>& cap) { return layout(cap, nullptr, nullptr); }
+  // --- sizes ---------------------------------------------------------------
+  static size_t linkedBytes(const Counts<Id>& c) {
+    return static_cast<size_t>(c[Kind::Drive]) * (sizeof(DriveRt<Id>) + sizeof(Id)) +
+           (static_cast<size_t>(c[Kind::ActionPattern]) + c[Kind::Competence] + c[Kind::CompetenceElement]) * sizeof(Id) +
+           (c[Kind::CompetenceElement] + 1u) / 2u + (c[Kind::Action] + 7u) / 8u;
+  }
+  static size_t total(const Counts<Id>& c) {
+    size_t n = 0;
+    for (uint8_t k = 0; k < kKinds; ++k) n += c.n[k];
+    return n;
+  }
+  static size_t persistentBytes(const Counts<Id>& cap) {
+    const size_t n = total(cap);
+    (void)n;
+    return 0
+#if INSTINCT_COUNTERS
+           + n * sizeof(ElementCounters)
+#endif
+#if INSTINCT_MONITOR
+           + (n * 6 + 7) / 8
+#endif
+        ;
+  }
 
-  // Lays the arrays out in buf (at least bytesFor(cap) bytes, aligned for
-  // uint16_t). Contents are undefined until reset(). Monitor flags are kept
-  // by reset(), so they are set with the plan and survive a reset.
-  void carve(const Counts<Id>& cap, uint8_t* buf) { layout(cap, buf, this); }
+  // --- layout --------------------------------------------------------------
+  // The linked state for counts c in buf (linkedBytes(c) bytes, aligned for
+  // Id): the ID arrays first, then the packed and byte arrays.
+  void carveLinked(const Counts<Id>& c, uint8_t* buf) {
+    order = reinterpret_cast<Id*>(buf);
+    patternCurrent = order + c[Kind::Drive];
+    competenceCurrent = patternCurrent + c[Kind::ActionPattern];
+    retry = competenceCurrent + c[Kind::Competence];
+    drives = reinterpret_cast<DriveRt<Id>*>(retry + c[Kind::CompetenceElement]);
+    ceFlags = reinterpret_cast<uint8_t*>(drives + c[Kind::Drive]);
+    checkForComplete = ceFlags + (c[Kind::CompetenceElement] + 1u) / 2u;
+  }
+  // Counters and monitor flags for capacities cap in buf (persistentBytes).
+  void carvePersistent(const Counts<Id>& cap, uint8_t* buf) {
+    (void)buf;
+#if INSTINCT_COUNTERS || INSTINCT_MONITOR
+    G at = 0;
+    for (uint8_t k = 0; k < kKinds; ++k) {
+      base[k] = at;
+      at = static_cast<G>(at + cap.n[k]);
+    }
+#endif
+#if INSTINCT_COUNTERS
+    counters = reinterpret_cast<ElementCounters*>(buf);
+    buf += total(cap) * sizeof(ElementCounters);
+#endif
+#if INSTINCT_MONITOR
+    monitorFlags = buf;
+    for (size_t i = 0; i < (total(cap) * 6 + 7) / 8; ++i) buf[i] = 0;
+    flaggedElements = 0;
+#endif
+  }
 
-  // Every value to its initial state (SPEC §2) for the plan's counts.
+  // Every linked value to its initial state (SPEC §2) for the plan's counts.
   template <class Mem>
   void reset(const PlanView<Id, Mem>& plan) {
-    const Id nd = plan.n(Kind::Drive);
-    for (Id d = 0; d < nd; ++d) {
-      DriveRt<Id>& s = drives[d];
-      s.intervalCounter = 0;
-      s.priority = static_cast<Id>(rd<Mem>(plan.drive(d)->priority));
-      s.runtimePriority = s.priority;
-      s.rampCounter = 0;
-      s.flags = 0;
+    uint8_t* p = reinterpret_cast<uint8_t*>(order);
+    for (size_t i = 0, n = linkedBytes(plan.count); i < n; ++i) p[i] = 0;
+    for (Id d = 0; d < plan.n(Kind::Drive); ++d) {
+      drives[d].priority = drives[d].runtimePriority = static_cast<Id>(rd<Mem>(plan.drive(d)->priority));
       order[d] = d;
     }
-    for (Id i = 0; i < plan.n(Kind::CompetenceElement); ++i) ces[i] = CERt<Id>{0, 0};
-    for (Id i = 0; i < plan.n(Kind::Competence); ++i) competenceCurrent[i] = 0;
-    for (Id i = 0; i < plan.n(Kind::ActionPattern); ++i) patternCurrent[i] = 0;
-    for (size_t i = 0; i < (plan.n(Kind::Action) + 7u) / 8u; ++i) checkForComplete[i] = 0;
 #if INSTINCT_COUNTERS
     for (uint8_t k = 0; k < kKinds; ++k)
-      for (Id i = 0; i < plan.count.n[k]; ++i) counters[k][i] = ElementCounters{0, 0};
+      for (Id i = 0; i < plan.count.n[k]; ++i) counters[base[k] + i] = ElementCounters{0, 0};
 #endif
     running = 0;
     orderDirty = 1;
   }
 
-#if INSTINCT_MONITOR
-  // One element's six monitor flags (SPEC §10), keeping flaggedElements.
-  void setMonitorFlags(Kind k, Id i, uint8_t flags) {
-    uint8_t& f = monitorFlags[kindIndex(k)][i];
-    flaggedElements = static_cast<uint16_t>(flaggedElements + (flags != 0) - (f != 0));
-    f = flags;
-  }
-  void clearMonitorFlags(const Counts<Id>& cap) {
-    for (uint8_t k = 0; k < kKinds; ++k)
-      for (Id i = 0; i < cap.n[k]; ++i) monitorFlags[k][i] = 0;
-    flaggedElements = 0;
-  }
-#endif
+  // --- access --------------------------------------------------------------
+  uint8_t ceNibble(Id ce) const { return static_cast<uint8_t>((ceFlags[ce >> 1] >> ((ce & 1) * 4)) & 0x0F); }
+  CEState ceState(Id ce) const { return static_cast<CEState>(ceNibble(ce) & rtbits::kCEState); }
+  bool ceLatched(Id ce) const { return ceNibble(ce) & rtbits::kCELatched; }
+  DriveStatus driveStatus(Id d) const { return static_cast<DriveStatus>(drives[d].flags & rtbits::kDriveStatus); }
+  bool checkForCompleteOf(Id a) const { return (checkForComplete[a >> 3] >> (a & 7)) & 1; }
 
- private:
-  template <class T>
-  static T* place(uint8_t* buf, size_t& at, size_t n) {
-    at = alignUp(at, alignof(T));
-    T* p = buf ? reinterpret_cast<T*>(buf + at) : nullptr;
-    at += n * sizeof(T);
-    return p;
-  }
-  static size_t layout(const Counts<Id>& cap, uint8_t* buf, Runtime* rt) {
-    size_t at = 0;
-    Runtime tmp;
-    Runtime& r = rt ? *rt : tmp;
-    r.drives = place<DriveRt<Id>>(buf, at, cap[Kind::Drive]);
-    r.ces = place<CERt<Id>>(buf, at, cap[Kind::CompetenceElement]);
 #if INSTINCT_COUNTERS
-    for (uint8_t k = 0; k < kKinds; ++k) r.counters[k] = place<ElementCounters>(buf, at, cap.n[k]);
+  ElementCounters& counter(Kind k, Id i) { return counters[base[kindIndex(k)] + i]; }
+  const ElementCounters& counter(Kind k, Id i) const { return counters[base[kindIndex(k)] + i]; }
 #endif
-    r.order = place<Id>(buf, at, cap[Kind::Drive]);
-    r.competenceCurrent = place<Id>(buf, at, cap[Kind::Competence]);
-    r.patternCurrent = place<Id>(buf, at, cap[Kind::ActionPattern]);
-    r.checkForComplete = place<uint8_t>(buf, at, (cap[Kind::Action] + 7u) / 8u);
 #if INSTINCT_MONITOR
-    for (uint8_t k = 0; k < kKinds; ++k) r.monitorFlags[k] = place<uint8_t>(buf, at, cap.n[k]);
-#endif
-    return alignUp(at, 2);
+  // One element's six monitor flags (SPEC §10).
+  uint8_t flagsAt(G g) const {
+    const G bit = static_cast<G>(g * 6u);
+    const uint8_t* p = monitorFlags + (bit >> 3);
+    const uint8_t shift = bit & 7;
+    const uint16_t w = static_cast<uint16_t>(p[0] | (shift > 2 ? p[1] << 8 : 0));
+    return static_cast<uint8_t>((w >> shift) & kAllEvents);
   }
+  void setFlagsAt(G g, uint8_t flags) {
+    const G bit = static_cast<G>(g * 6u);
+    uint8_t* p = monitorFlags + (bit >> 3);
+    const uint8_t shift = bit & 7;
+    const uint16_t mask = static_cast<uint16_t>(kAllEvents << shift);
+    const uint16_t v = static_cast<uint16_t>(flags << shift);
+    p[0] = static_cast<uint8_t>((p[0] & ~mask) | v);
+    if (shift > 2) p[1] = static_cast<uint8_t>((p[1] & ~(mask >> 8)) | (v >> 8));
+  }
+  uint8_t monitorFlagsOf(Kind k, Id i) const { return flagsAt(static_cast<G>(base[kindIndex(k)] + i)); }
+  void setMonitorFlags(Kind k, Id i, uint8_t flags) {
+    const G g = static_cast<G>(base[kindIndex(k)] + i);
+    flaggedElements = static_cast<G>(flaggedElements + (flags != 0) - (flagsAt(g) != 0));
+    setFlagsAt(g, flags);
+  }
+#endif
 };
 
 }  // namespace instinct
