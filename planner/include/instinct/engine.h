@@ -41,8 +41,7 @@ class Engine {
   static constexpr Id kMax = Traits::kMax;
 
   Engine() = default;
-  Engine(const View* plan, Runtime<Id>* rt, const Env* env, const Monitor* monitor = nullptr)
-      : plan_(plan), rt_(rt), env_(env), monitor_(monitor) {}
+  explicit Engine(const Env& env) : env_(env) {}
 
   void attachMonitor(const Monitor* m) { monitor_ = m; }
 
@@ -54,17 +53,21 @@ class Engine {
   void processTimers(uint16_t t);
 
   // SPEC §11: the host may set either priority between cycles.
-  void setDrivePriority(Id drive, Id p) { rt_->drives[drive].priority = p; }
+  void setDrivePriority(Id drive, Id p) { rt_.drives[drive].priority = p; }
   void setRuntimeDrivePriority(Id drive, Id p) {
-    rt_->drives[drive].runtimePriority = p;
-    rt_->orderDirty = 1;
+    rt_.drives[drive].runtimePriority = p;
+    rt_.orderDirty = 1;
   }
 
- private:
-  const View* plan_ = nullptr;
-  Runtime<Id>* rt_ = nullptr;
-  const Env* env_ = nullptr;
+  // The plan and runtime the engine runs, held here rather than pointed at:
+  // on AVR every access is then one displacement from `this`. The planners
+  // set them up.
+  View plan_;
+  Runtime<Id> rt_;
+  Env env_;
   const Monitor* monitor_ = nullptr;
+
+ private:
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
@@ -84,7 +87,7 @@ class Engine {
   // Counters and events. They compile to nothing when switched off.
   void executed(Kind k, Id i) {
 #if INSTINCT_COUNTERS
-    ++rt_->counter(k, i).executions;
+    ++rt_.counter(k, i).executions;
 #endif
     emit(Event::Executed, k, i);
   }
@@ -92,7 +95,7 @@ class Engine {
   void finished(Kind k, Id i, Status r) {
     static const uint8_t kEventOf[4] = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
 #if INSTINCT_COUNTERS
-    if (statusOf(r) == SUCCESS) ++rt_->counter(k, i).successes;
+    if (statusOf(r) == SUCCESS) ++rt_.counter(k, i).successes;
 #endif
     emit(static_cast<Event>(kEventOf[statusOf(r)]), k, i);
   }
@@ -105,19 +108,19 @@ class Engine {
   }
 #if INSTINCT_MONITOR
   void emitSlow(Event e, Kind k, Id i, uint16_t senseID, int16_t value) {
-    if (!((rt_->globalFlags | rt_->monitorFlagsOf(k, i)) & eventBit(e))) return;
-    MonitorEvent ev{e, k, plan_->idOf(k, i), i, senseID, value};
+    if (!((rt_.globalFlags | rt_.monitorFlagsOf(k, i)) & eventBit(e))) return;
+    MonitorEvent ev{e, k, plan_.idOf(k, i), i, senseID, value};
     monitor_->onEvent(monitor_->context, ev);
   }
 #endif
 
-  CEState ceState(Id ce) const { return rt_->ceState(ce); }
+  CEState ceState(Id ce) const { return rt_.ceState(ce); }
   void setCEState(Id ce, CEState s) {
-    uint8_t& f = rt_->ceFlags[ce >> 1];
+    uint8_t& f = rt_.ceFlags[ce >> 1];
     const uint8_t shift = (ce & 1) * 4;
     f = static_cast<uint8_t>((f & ~(rtbits::kCEState << shift)) | (static_cast<uint8_t>(s) << shift));
   }
-  Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_->ce(ce)->priority)); }
+  Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_.ce(ce)->priority)); }
   void clearCompetence(Id first, Id end) {
     for (Id i = first; i < end; ++i) setCEState(i, CEState::NotTested);
   }
@@ -130,9 +133,9 @@ template <class Id, class Mem>
 void Engine<Id, Mem>::sortDrives() {
   // Insertion sort: the order changes little between cycles, so this is
   // close to one pass. Key: runtime priority descending, plan order ascending.
-  Id* order = rt_->order;
-  const DriveRt<Id>* dr = rt_->drives;
-  const Id n = plan_->n(Kind::Drive);
+  Id* order = rt_.order;
+  const DriveRt<Id>* dr = rt_.drives;
+  const Id n = plan_.n(Kind::Drive);
   for (Id i = 1; i < n; ++i) {
     const Id d = order[i];
     const Id p = dr[d].runtimePriority;
@@ -146,21 +149,21 @@ void Engine<Id, Mem>::sortDrives() {
     }
     order[j] = d;
   }
-  rt_->orderDirty = 0;
+  rt_.orderDirty = 0;
 }
 
 template <class Id, class Mem>
 Status Engine<Id, Mem>::runPlan() {
 #if INSTINCT_MONITOR
-  monitorOn_ = monitor_ && monitor_->onEvent && (rt_->globalFlags || rt_->flaggedElements);
+  monitorOn_ = monitor_ && monitor_->onEvent && (rt_.globalFlags || rt_.flaggedElements);
 #endif
-  if (rt_->orderDirty) sortDrives();
-  const Id nd = plan_->n(Kind::Drive);
+  if (rt_.orderDirty) sortDrives();
+  const Id nd = plan_.n(Kind::Drive);
   for (Id k = 0; k < nd; ++k) {
-    const Id d = rt_->order[k];
-    DriveRt<Id>& s = rt_->drives[d];
+    const Id d = rt_.order[k];
+    DriveRt<Id>& s = rt_.drives[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
-    const DriveRec<Id>* rec = plan_->drive(d);
+    const DriveRec<Id>* rec = plan_.drive(d);
     const DriveStatus status = static_cast<DriveStatus>(s.flags & rtbits::kDriveStatus);
     bool pass = true;
     if (status != DriveStatus::Running) {
@@ -177,38 +180,38 @@ Status Engine<Id, Mem>::runPlan() {
                            h, Kind::Drive, d) == SUCCESS;
     }
     if (pass) {
-      if (rt_->running && rt_->running != d + 1)
-        rt_->drives[rt_->running - 1].flags = static_cast<uint8_t>(
-            (rt_->drives[rt_->running - 1].flags & ~rtbits::kDriveStatus) |
+      if (rt_.running && rt_.running != d + 1)
+        rt_.drives[rt_.running - 1].flags = static_cast<uint8_t>(
+            (rt_.drives[rt_.running - 1].flags & ~rtbits::kDriveStatus) |
             static_cast<uint8_t>(DriveStatus::Interrupted));
       const Status r = execDrive(d);
       if (statusOf(r) == IN_PROGRESS) {
         s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) |
                                        static_cast<uint8_t>(DriveStatus::Running));
-        rt_->running = static_cast<Id>(d + 1);
+        rt_.running = static_cast<Id>(d + 1);
       } else {
         s.flags = 0;  // NOT_RUNNING, unlatched
-        rt_->running = 0;
+        rt_.running = 0;
         if (statusOf(r) == SUCCESS && rd<Mem>(rec->rampInterval) != 0 &&
             s.runtimePriority != s.priority) {
           s.runtimePriority = s.priority;
-          rt_->orderDirty = 1;
+          rt_.orderDirty = 1;
         }
       }
       return r;
     }
     s.flags = 0;  // NOT_RUNNING, unlatched
-    if (rt_->running == d + 1) rt_->running = 0;
+    if (rt_.running == d + 1) rt_.running = 0;
   }
   return FAIL;
 }
 
 template <class Id, class Mem>
 void Engine<Id, Mem>::processTimers(uint16_t t) {
-  const Id nd = plan_->n(Kind::Drive);
+  const Id nd = plan_.n(Kind::Drive);
   for (Id d = 0; d < nd; ++d) {
-    const DriveRec<Id>* rec = plan_->drive(d);
-    DriveRt<Id>& s = rt_->drives[d];
+    const DriveRec<Id>* rec = plan_.drive(d);
+    DriveRt<Id>& s = rt_.drives[d];
     if (rd<Mem>(rec->interval) != 0)
       s.intervalCounter = static_cast<uint16_t>(s.intervalCounter > t ? s.intervalCounter - t : 0);
     const Id rampInterval = static_cast<Id>(rd<Mem>(rec->rampInterval));
@@ -225,7 +228,7 @@ void Engine<Id, Mem>::processTimers(uint16_t t) {
     }
     if (p != s.runtimePriority) {
       s.runtimePriority = static_cast<Id>(p);
-      rt_->orderDirty = 1;
+      rt_.orderDirty = 1;
     }
   }
 }
@@ -241,7 +244,7 @@ Status Engine<Id, Mem>::checkReleaser(uint8_t& latchByte, uint8_t latchBit, Id s
     return tr ? SUCCESS : FAIL;
   }
   if (driveStatus_ == DriveStatus::NotRunning) latchByte = static_cast<uint8_t>(latchByte & ~latchBit);
-  const int16_t v = env_->readSense(env_->context, senseID);
+  const int16_t v = env_.readSense(env_.context, senseID);
   const bool latched = latchByte & latchBit;
   int32_t t = value;
   bool released = false;
@@ -261,10 +264,10 @@ Status Engine<Id, Mem>::checkReleaser(uint8_t& latchByte, uint8_t latchBit, Id s
 
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execChild(Id h) {
-  const Id na = plan_->n(Kind::Action);
+  const Id na = plan_.n(Kind::Action);
   if (h < na) return execAction(h);
   h = static_cast<Id>(h - na);
-  const Id np = plan_->n(Kind::ActionPattern);
+  const Id np = plan_.n(Kind::ActionPattern);
   if (h < np) return execPattern(h);
   return execCompetence(static_cast<Id>(h - np));
 }
@@ -272,7 +275,7 @@ Status Engine<Id, Mem>::execChild(Id h) {
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execDrive(Id d) {
   executed(Kind::Drive, d);
-  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_->drive(d)->child)));
+  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_.drive(d)->child)));
   finished(Kind::Drive, d, r);
   return r;
 }
@@ -280,7 +283,7 @@ Status Engine<Id, Mem>::execDrive(Id d) {
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execAPE(Id e) {
   executed(Kind::ActionPatternElement, e);
-  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_->ape(e)->child)));
+  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_.ape(e)->child)));
   finished(Kind::ActionPatternElement, e, r);
   return r;
 }
@@ -288,9 +291,9 @@ Status Engine<Id, Mem>::execAPE(Id e) {
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execCE(Id ce) {
   executed(Kind::CompetenceElement, ce);
-  const CERec<Id>* rec = plan_->ce(ce);
+  const CERec<Id>* rec = plan_.ce(ce);
   Status r = execChild(static_cast<Id>(rd<Mem>(rec->child)));
-  Id& retryCount = rt_->retry[ce];
+  Id& retryCount = rt_.retry[ce];
   if (statusOf(r) == SUCCESS) {
     retryCount = 0;
   } else if (statusOf(r) == FAIL) {
@@ -309,10 +312,10 @@ Status Engine<Id, Mem>::execCE(Id ce) {
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execAction(Id a) {
   executed(Kind::Action, a);
-  const ActionRec<Id>* rec = plan_->action(a);
-  uint8_t& bits = rt_->checkForComplete[a >> 3];
+  const ActionRec<Id>* rec = plan_.action(a);
+  uint8_t& bits = rt_.checkForComplete[a >> 3];
   const uint8_t bit = static_cast<uint8_t>(1u << (a & 7));
-  const Status r = env_->executeAction(env_->context, rd<Mem>(rec->actionID),
+  const Status r = env_.executeAction(env_.context, rd<Mem>(rec->actionID),
                                        static_cast<int16_t>(rd<Mem>(rec->actionValue)),
                                        (bits & bit) != 0);
   bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
@@ -323,15 +326,15 @@ Status Engine<Id, Mem>::execAction(Id a) {
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execPattern(Id p) {
   executed(Kind::ActionPattern, p);
-  const Id end = plan_->endAPE(p);
-  Id& current = rt_->patternCurrent[p];
+  const Id end = plan_.endAPE(p);
+  Id& current = rt_.patternCurrent[p];
   Id e;
   if (current) {
     e = static_cast<Id>(current - 1);
   } else {
     // APE states are implicit: those before `current` in the run succeeded.
-    e = plan_->firstAPE(p);
-    if (e >= end || rd<Mem>(plan_->ape(e)->order) == kMax) {  // quirk: order MAX is never found
+    e = plan_.firstAPE(p);
+    if (e >= end || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
       finished(Kind::ActionPattern, p, ERROR);
       return ERROR;
     }
@@ -340,7 +343,7 @@ Status Engine<Id, Mem>::execPattern(Id p) {
   switch (statusOf(r)) {
     case SUCCESS: {
       const Id next = static_cast<Id>(e + 1);
-      if (next < end && rd<Mem>(plan_->ape(next)->order) != kMax) {
+      if (next < end && rd<Mem>(plan_.ape(next)->order) != kMax) {
         current = static_cast<Id>(next + 1);
         r = withStatus(r, IN_PROGRESS);
       } else {
@@ -357,10 +360,10 @@ Status Engine<Id, Mem>::execPattern(Id p) {
 
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce) {
-  const CERec<Id>* rec = plan_->ce(ce);
+  const CERec<Id>* rec = plan_.ce(ce);
   const int32_t h = driveStatus_ == DriveStatus::Interrupted ? rd<Mem>(rec->flexHysteresis)
                                                              : rd<Mem>(rec->hysteresis);
-  return checkReleaser(rt_->ceFlags[ce >> 1], static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)),
+  return checkReleaser(rt_.ceFlags[ce >> 1], static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)),
                        static_cast<Id>(rd<Mem>(rec->senseID)),
                        rd<Mem>(rec->comparator), static_cast<int16_t>(rd<Mem>(rec->senseValue)), h,
                        Kind::CompetenceElement, ce) == SUCCESS;
@@ -392,10 +395,10 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execCompetence(Id c) {
   executed(Kind::Competence, c);
-  const Id first = plan_->firstCE(c);
-  const Id end = plan_->endCE(c);
-  const bool orMode = rd<Mem>(plan_->competence(c)->useOR) != 0;
-  Id& current = rt_->competenceCurrent[c];
+  const Id first = plan_.firstCE(c);
+  const Id end = plan_.endCE(c);
+  const bool orMode = rd<Mem>(plan_.competence(c)->useOR) != 0;
+  Id& current = rt_.competenceCurrent[c];
   Status r = FAIL;
   Id ce = end;
   if (!current) {
@@ -416,9 +419,9 @@ Status Engine<Id, Mem>::execCompetence(Id c) {
     for (Id i = first; i < end; ++i)
       if (cePriority(i) == p && ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
     for (;;) {
-      const Id h = static_cast<Id>(rd<Mem>(plan_->ce(ce)->child));
-      const bool reflex = plan_->childKind(h) == Kind::ActionPattern &&
-                          rt_->patternCurrent[plan_->childIndex(h)] != 0;
+      const Id h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
+      const bool reflex = plan_.childKind(h) == Kind::ActionPattern &&
+                          rt_.patternCurrent[plan_.childIndex(h)] != 0;
       if (reflex || releases(ce)) break;
       setCEState(ce, CEState::NotReleased);
       Id next = end;

@@ -55,7 +55,7 @@ class ImagePlanner {
   using View = PlanView<Id, Mem>;
   static constexpr Id kMax = IdTraits<Id>::kMax;
 
-  explicit ImagePlanner(const Env& env) : env_(env), engine_(&view_, &rt_, &env_) {}
+  explicit ImagePlanner(const Env& env) : engine_(env) {}
   ImagePlanner(const ImagePlanner&) = delete;
   ImagePlanner& operator=(const ImagePlanner&) = delete;
 
@@ -109,11 +109,11 @@ class ImagePlanner {
     }
     if (!peelPlan(v, rt, problems)) return false;
 #if INSTINCT_MONITOR
-    rt.globalFlags = rt_.globalFlags;
+    rt.globalFlags = engine_.rt_.globalFlags;
 #endif
-    view_ = v;
-    rt_ = rt;
-    rt_.reset(view_);
+    engine_.plan_ = v;
+    engine_.rt_ = rt;
+    engine_.rt_.reset(engine_.plan_);
     planId_ = Mem::u16(image + 16);
     attached_ = true;
     return true;
@@ -124,36 +124,33 @@ class ImagePlanner {
     if (attached_) engine_.processTimers(t);
   }
   void attachMonitor(const Monitor* m) { engine_.attachMonitor(m); }
-  void setEnv(const Env& env) { env_ = env; }
+  void setEnv(const Env& env) { engine_.env_ = env; }
 
   // The command-interpreter target interface (commands.h): read-only.
   bool readOnly() const { return true; }
   Refusal reserve(const Counts<Id>&) { return Refusal::ReadOnly; }
   void clear() {}
   Refusal add(const ElementFields&) { return Refusal::ReadOnly; }
-  bool find(Id id, Kind& k, Id& i) const { return findElement(view_, id, k, i); }
-  void describe(Kind k, Id i, ElementFields& out) const { describeElement(view_, k, i, true, nullptr, out); }
-  Id highestId() const { return highestElementId(view_); }
-  const Counts<Id>& counts() const { return view_.count; }
-  size_t bytesUsed() const { return runtimeBytes(view_.count); }
+  bool find(Id id, Kind& k, Id& i) const { return findElement(engine_.plan_, id, k, i); }
+  void describe(Kind k, Id i, ElementFields& out) const { describeElement(engine_.plan_, k, i, true, nullptr, out); }
+  Id highestId() const { return highestElementId(engine_.plan_); }
+  const Counts<Id>& counts() const { return engine_.plan_.count; }
+  size_t bytesUsed() const { return runtimeBytes(engine_.plan_.count); }
   uint16_t planId() const { return planId_; }
   void setPlanId(uint16_t id) { planId_ = id; }
 #if INSTINCT_COUNTERS
-  ElementCounters counters(Kind k, Id i) const { return rt_.counter(k, i); }
+  ElementCounters counters(Kind k, Id i) const { return engine_.rt_.counter(k, i); }
 #endif
 #if INSTINCT_MONITOR
-  void setMonitorFlags(Kind k, Id i, uint8_t flags) { rt_.setMonitorFlags(k, i, flags); }
-  void setGlobalMonitorFlags(uint8_t flags) { rt_.globalFlags = flags; }
+  void setMonitorFlags(Kind k, Id i, uint8_t flags) { engine_.rt_.setMonitorFlags(k, i, flags); }
+  void setGlobalMonitorFlags(uint8_t flags) { engine_.rt_.globalFlags = flags; }
 #endif
-  const View& view() const { return view_; }
-  const Runtime<Id>& runtime() const { return rt_; }
+  const View& view() const { return engine_.plan_; }
+  const Runtime<Id>& runtime() const { return engine_.rt_; }
   Engine<Id, Mem>& engine() { return engine_; }
 
  private:
-  Env env_;
-  View view_;
-  Runtime<Id> rt_;
-  Engine<Id, Mem> engine_;
+  Engine<Id, Mem> engine_;  // holds the image view and the runtime
   uint16_t planId_ = 0;
   bool attached_ = false;
 

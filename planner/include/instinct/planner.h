@@ -63,7 +63,7 @@ class Planner {
   using View = PlanView<Id, RamMem>;
   static constexpr Id kMax = Traits::kMax;
 
-  explicit Planner(const PlannerConfig<Id>& config) : cfg_(config), engine_(&view_, &rt_, &cfg_.env) {}
+  explicit Planner(const PlannerConfig<Id>& config) : cfg_(config), engine_(config.env) {}
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
@@ -107,12 +107,12 @@ class Planner {
     cap_ = cap;
     const size_t u = unionBytes(cap);
     union_ = buf;
-    view_.first = buf;
+    engine_.plan_.first = buf;
     scratch_ = buf + u - scratchBytes(cap);
-    rt_.carvePersistent(cap, buf + u);
+    engine_.rt_.carvePersistent(cap, buf + u);
     buf += u + Runtime<Id>::persistentBytes(cap);
     for (uint8_t k = 0; k < kKinds; ++k) {
-      view_.base[k] = buf;
+      engine_.plan_.base[k] = buf;
       buf += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
     }
     return Refusal::None;
@@ -123,11 +123,11 @@ class Planner {
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind)
       for (uint8_t k = 0; k < kKinds; ++k)
-        for (Id i = 0; i < view_.count.n[k]; ++i) cfg_.idKind[view_.idOf(static_cast<Kind>(k), i)] = 0;
+        for (Id i = 0; i < engine_.plan_.count.n[k]; ++i) cfg_.idKind[engine_.plan_.idOf(static_cast<Kind>(k), i)] = 0;
 #endif
-    for (uint8_t k = 0; k < kKinds; ++k) view_.count.n[k] = cap_.n[k] = 0;
+    for (uint8_t k = 0; k < kKinds; ++k) engine_.plan_.count.n[k] = cap_.n[k] = 0;
 #if INSTINCT_MONITOR
-    rt_.flaggedElements = 0;
+    engine_.rt_.flaggedElements = 0;
 #endif
     linked_ = false;
     changed_ = true;
@@ -138,12 +138,12 @@ class Planner {
   // the ID is taken or no room is left for that kind.
   Refusal add(const ElementFields& e) {
     const uint8_t k = kindIndex(e.kind);
-    if (view_.count.n[k] >= cap_.n[k]) return Refusal::NoRoom;
+    if (engine_.plan_.count.n[k] >= cap_.n[k]) return Refusal::NoRoom;
     Kind ok = Kind::Action;
     Id oi = 0;
     if (find(static_cast<Id>(e.f[0]), ok, oi)) return Refusal::DuplicateId;
     if (linked_) unlink();
-    const Id index = view_.count.n[k];
+    const Id index = engine_.plan_.count.n[k];
     uint8_t* p = rec(e.kind, index);
     const char* spec = fieldSpec(e.kind);
     for (uint8_t i = 0; i < e.n; ++i) {
@@ -157,12 +157,12 @@ class Planner {
       p += fieldWidth<Id>(t);
     }
 #if INSTINCT_MONITOR
-    rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(rt_.base[k] + index), 0);
+    engine_.rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(engine_.rt_.base[k] + index), 0);
 #endif
 #if INSTINCT_COUNTERS
-    rt_.counter(e.kind, index) = ElementCounters{0, 0};  // D C before the first check
+    engine_.rt_.counter(e.kind, index) = ElementCounters{0, 0};  // D C before the first check
 #endif
-    ++view_.count.n[k];
+    ++engine_.plan_.count.n[k];
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind) {
       cfg_.idKind[e.f[0]] = static_cast<uint8_t>(k + 1);
@@ -182,33 +182,33 @@ class Planner {
       return true;
     }
 #endif
-    return findElement(view_, id, kind, index);
+    return findElement(engine_.plan_, id, kind, index);
   }
 
   void describe(Kind k, Id index, ElementFields& out) const {
     const bool hasParent = k == Kind::CompetenceElement || k == Kind::ActionPatternElement;
-    describeElement(view_, k, index, linked_, !linked_ && hasParent ? parentSlot(k, index) : nullptr, out);
+    describeElement(engine_.plan_, k, index, linked_, !linked_ && hasParent ? parentSlot(k, index) : nullptr, out);
   }
-  Id highestId() const { return highestElementId(view_); }
-  const Counts<Id>& counts() const { return view_.count; }
+  Id highestId() const { return highestElementId(engine_.plan_); }
+  const Counts<Id>& counts() const { return engine_.plan_.count; }
   const Counts<Id>& capacity() const { return cap_; }
   // Bytes the plan and its runtime state take for the elements it holds.
-  size_t bytesUsed() const { return bytesFor(view_.count); }
+  size_t bytesUsed() const { return bytesFor(engine_.plan_.count); }
   uint16_t planId() const { return planId_; }
   void setPlanId(uint16_t id) { planId_ = id; }
   bool readOnly() const { return false; }
 
 #if INSTINCT_COUNTERS
-  ElementCounters counters(Kind k, Id index) const { return rt_.counter(k, index); }
+  ElementCounters counters(Kind k, Id index) const { return engine_.rt_.counter(k, index); }
 #endif
 #if INSTINCT_MONITOR
-  void setMonitorFlags(Kind k, Id index, uint8_t flags) { rt_.setMonitorFlags(k, index, flags); }
-  uint8_t monitorFlags(Kind k, Id index) const { return rt_.monitorFlagsOf(k, index); }
-  void setGlobalMonitorFlags(uint8_t flags) { rt_.globalFlags = flags; }
-  uint8_t globalMonitorFlags() const { return rt_.globalFlags; }
+  void setMonitorFlags(Kind k, Id index, uint8_t flags) { engine_.rt_.setMonitorFlags(k, index, flags); }
+  uint8_t monitorFlags(Kind k, Id index) const { return engine_.rt_.monitorFlagsOf(k, index); }
+  void setGlobalMonitorFlags(uint8_t flags) { engine_.rt_.globalFlags = flags; }
+  uint8_t globalMonitorFlags() const { return engine_.rt_.globalFlags; }
 #endif
   void attachMonitor(const Monitor* m) { engine_.attachMonitor(m); }
-  void setEnv(const Env& env) { cfg_.env = env; }
+  void setEnv(const Env& env) { engine_.env_ = env; }
   void setProblemSink(const ProblemSink& sink) { cfg_.problems = sink; }
 
   // Checks SPEC §12 and links the plan if anything changed since the last
@@ -224,13 +224,13 @@ class Planner {
     group(Kind::ActionPatternElement);
     group(Kind::CompetenceElement);
     linked_ = true;
-    rt_.carveLinked(view_.count, union_ + firstBytes(cap_));
-    depth_ = peelPlan(view_, rt_, cfg_.problems);
+    engine_.rt_.carveLinked(engine_.plan_.count, union_ + firstBytes(cap_));
+    depth_ = peelPlan(engine_.plan_, engine_.rt_, cfg_.problems);
     if (!depth_) {
       unlink();
       return false;
     }
-    rt_.reset(view_);
+    engine_.rt_.reset(engine_.plan_);
     wellFormed_ = true;
     return true;
   }
@@ -249,15 +249,13 @@ class Planner {
 
   // State inspection, by kind-local index (see find()). Valid once check()
   // returned true.
-  const View& view() const { return view_; }
-  const Runtime<Id>& runtime() const { return rt_; }
+  const View& view() const { return engine_.plan_; }
+  const Runtime<Id>& runtime() const { return engine_.rt_; }
   Engine<Id, RamMem>& engine() { return engine_; }
 
  private:
   PlannerConfig<Id> cfg_;
-  View view_;
-  Runtime<Id> rt_;
-  Engine<Id, RamMem> engine_;
+  Engine<Id, RamMem> engine_;  // holds the plan view and the runtime
   Counts<Id> cap_ = {};
   uint8_t* union_ = nullptr;
   uint8_t* scratch_ = nullptr;  // build form: parent IDs of APEs, then of CEs
@@ -267,7 +265,7 @@ class Planner {
   bool changed_ = true;
   bool wellFormed_ = false;
 
-  uint8_t* rec(Kind k, Id i) { return const_cast<uint8_t*>(view_.record(k, i)); }
+  uint8_t* rec(Kind k, Id i) { return const_cast<uint8_t*>(engine_.plan_.record(k, i)); }
   uint8_t* parentSlot(Kind k, Id i) const {
     const size_t at = k == Kind::ActionPatternElement ? i : static_cast<size_t>(cap_[Kind::ActionPatternElement]) + i;
     return scratch_ + at * sizeof(Id);
@@ -280,12 +278,12 @@ class Planner {
   bool resolve(bool convert) {
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
-      cfg_.problems(Problem{c, k, view_.idOf(k, i), field, ref});
+      cfg_.problems(Problem{c, k, engine_.plan_.idOf(k, i), field, ref});
       ok = false;
     };
-    const Wide<Id> nodes = view_.nodes();
+    const Wide<Id> nodes = engine_.plan_.nodes();
     if (!convert) {
-      if (view_.n(Kind::Drive) == 0) {
+      if (engine_.plan_.n(Kind::Drive) == 0) {
         cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
         ok = false;
       }
@@ -296,7 +294,7 @@ class Planner {
     for (uint8_t w = 0; w < 3; ++w) {
       const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
       const bool isDrive = k == Kind::Drive;
-      for (Id i = 0; i < view_.n(k); ++i) {
+      for (Id i = 0; i < engine_.plan_.n(k); ++i) {
         Kind fk = Kind::Action;
         Id fi = 0;
         uint8_t* childAt = rec(k, i) + sizeof(Id);
@@ -305,7 +303,7 @@ class Planner {
         if (!found || kindIndex(fk) > kindIndex(Kind::Competence))
           problem(found ? ProblemCode::WrongChildKind : ProblemCode::MissingChild, k, i, isDrive ? 2 : 3, child);
         else if (convert)
-          writeId<Id>(childAt, view_.handleOf(fk, fi));
+          writeId<Id>(childAt, engine_.plan_.handleOf(fk, fi));
         if (isDrive) continue;
         const Kind want = k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
         uint8_t* parentAt = parentSlot(k, i);
@@ -315,7 +313,7 @@ class Planner {
           problem(parentFound ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
           continue;
         }
-        const Wide<Id> node = want == Kind::Competence ? view_.n(Kind::ActionPattern) + fi : fi;
+        const Wide<Id> node = want == Kind::Competence ? engine_.plan_.n(Kind::ActionPattern) + fi : fi;
         if (convert)
           writeId<Id>(parentAt, static_cast<uint16_t>(node));
         else
@@ -324,13 +322,13 @@ class Planner {
     }
     // Empty competences, then empty patterns.
     if (!convert)
-      for (Wide<Id> m = view_.n(Kind::ActionPattern); m < nodes + view_.n(Kind::ActionPattern); ++m) {
+      for (Wide<Id> m = engine_.plan_.n(Kind::ActionPattern); m < nodes + engine_.plan_.n(Kind::ActionPattern); ++m) {
         const Wide<Id> j = static_cast<Wide<Id>>(m < nodes ? m : m - nodes);
         if (!readId<Id, RamMem>(firstSlot(j))) {
-          const bool pattern = view_.nodeIsPattern(j);
+          const bool pattern = engine_.plan_.nodeIsPattern(j);
           problem(pattern ? ProblemCode::EmptyPattern : ProblemCode::EmptyCompetence,
                   pattern ? Kind::ActionPattern : Kind::Competence,
-                  static_cast<Id>(pattern ? j : j - view_.n(Kind::ActionPattern)), 0, 0);
+                  static_cast<Id>(pattern ? j : j - engine_.plan_.n(Kind::ActionPattern)), 0, 0);
         }
       }
     return ok;
@@ -340,7 +338,7 @@ class Planner {
   // (order ascending), moving parents and monitor flags along; then the
   // nodes' firsts.
   void group(Kind k) {
-    const Id n = view_.n(k);
+    const Id n = engine_.plan_.n(k);
     const uint8_t size = RecordSize<Id>::of(k);
     const bool descending = k == Kind::CompetenceElement;
     auto parent = [&](Id e) { return readId<Id, RamMem>(parentSlot(k, e)); };
@@ -353,14 +351,14 @@ class Planner {
         swapBytes(rec(k, a), rec(k, b), size);
         swapBytes(parentSlot(k, a), parentSlot(k, b), sizeof(Id));
 #if INSTINCT_MONITOR
-        const auto ga = static_cast<typename Runtime<Id>::G>(rt_.base[kindIndex(k)] + a);
-        const uint8_t fa = rt_.flagsAt(ga);
-        rt_.setFlagsAt(ga, rt_.flagsAt(static_cast<typename Runtime<Id>::G>(ga - 1)));
-        rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(ga - 1), fa);
+        const auto ga = static_cast<typename Runtime<Id>::G>(engine_.rt_.base[kindIndex(k)] + a);
+        const uint8_t fa = engine_.rt_.flagsAt(ga);
+        engine_.rt_.setFlagsAt(ga, engine_.rt_.flagsAt(static_cast<typename Runtime<Id>::G>(ga - 1)));
+        engine_.rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(ga - 1), fa);
 #endif
       }
-    const Wide<Id> from = descending ? view_.n(Kind::ActionPattern) : 0;
-    const Wide<Id> to = descending ? view_.nodes() : view_.n(Kind::ActionPattern);
+    const Wide<Id> from = descending ? engine_.plan_.n(Kind::ActionPattern) : 0;
+    const Wide<Id> to = descending ? engine_.plan_.nodes() : engine_.plan_.n(Kind::ActionPattern);
     Id e = 0;
     for (Wide<Id> j = from; j < to; ++j) {
       writeId<Id>(firstSlot(j), e);
@@ -368,7 +366,7 @@ class Planner {
     }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
-      for (Id i = 0; i < n; ++i) cfg_.idIndex[view_.idOf(k, i)] = i;
+      for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
 #endif
   }
   static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
@@ -385,14 +383,14 @@ class Planner {
                                                          kindIndex(Kind::ActionPatternElement)};
     for (uint8_t w = 0; w < 3; ++w) {
       const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
-      for (Id i = 0; i < view_.n(k); ++i) {
-        const Id h = view_.childOf(k, i);
-        writeId<Id>(rec(k, i) + sizeof(Id), view_.idOf(view_.childKind(h), view_.childIndex(h)));
+      for (Id i = 0; i < engine_.plan_.n(k); ++i) {
+        const Id h = engine_.plan_.childOf(k, i);
+        writeId<Id>(rec(k, i) + sizeof(Id), engine_.plan_.idOf(engine_.plan_.childKind(h), engine_.plan_.childIndex(h)));
       }
     }
-    for (Wide<Id> j = 0; j < view_.nodes(); ++j) {
-      const Kind k = view_.childKindOfNode(j);
-      for (Id e = view_.nodeFirst(j); e < view_.nodeEnd(j); ++e) writeId<Id>(parentSlot(k, e), view_.nodeId(j));
+    for (Wide<Id> j = 0; j < engine_.plan_.nodes(); ++j) {
+      const Kind k = engine_.plan_.childKindOfNode(j);
+      for (Id e = engine_.plan_.nodeFirst(j); e < engine_.plan_.nodeEnd(j); ++e) writeId<Id>(parentSlot(k, e), engine_.plan_.nodeId(j));
     }
     linked_ = false;
   }
