@@ -12,6 +12,7 @@ endif()
 
 option(INSTINCT_SANITIZE "Build the host code with AddressSanitizer and UBSan" OFF)
 option(INSTINCT_FIRMWARE "Build the AVR firmware (needs avr-g++ and AVR Libc)" ON)
+option(INSTINCT_BENCH "Build the host benchmarks (bench/; skipped without Google Benchmark)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(InstinctWarnings)
@@ -35,6 +36,9 @@ add_subdirectory(cli)
 add_subdirectory(model)
 if(BUILD_TESTING)
   add_subdirectory(proptests)  # after model/: the differential property needs instinct_model
+endif()
+if(INSTINCT_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)  # after cli/: it links instinct_host and runs `instinct`
 endif()
 if(INSTINCT_FIRMWARE)
   find_program(INSTINCT_AVR_GXX avr-g++)
