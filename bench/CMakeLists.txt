@@ -26,6 +26,10 @@ target_compile_definitions(instinct_bench PRIVATE
   INSTINCT_BENCH_PLANS="${PROJECT_SOURCE_DIR}/plans"
   INSTINCT_BENCH_SHARED_PLANS="${INSTINCT_SHARED_PLANS}")
 instinct_warnings(instinct_bench)
+if(NOT IS_DIRECTORY "${INSTINCT_SHARED_PLANS}")
+  message(STATUS "bench: ${INSTINCT_SHARED_PLANS} (INSTINCT_SHARED_PLANS) is absent: "
+                 "only the project's plans and the sweep are benchmarked")
+endif()
 # Its smoke test compares the benchmark tables' traces with `instinct run`.
 add_dependencies(instinct_bench instinct)
 
