@@ -14,12 +14,48 @@ instinct_warnings(instinct_host)
 add_executable(instinct
   src/main.cpp
   src/commands/run.cpp
-  src/commands/info.cpp)
+  src/commands/info.cpp
+  src/commands/bench.cpp)
 # instinct_model (model/) is defined after this folder; CMake resolves the
 # name when it generates the build.
 target_link_libraries(instinct PRIVATE instinct_host instinct_model CLI11::CLI11)
 instinct_warnings(instinct)
 
+# instinct bench: JSON output, and the simavr harness of the bench firmware
+# for the AVR targets (firmware/harness) when simavr and libelf are there.
+# The firmware's ELFs are looked for in this build tree unless --firmware
+# says otherwise.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(instinct PRIVATE nlohmann_json::nlohmann_json)
+include(${PROJECT_SOURCE_DIR}/firmware/harness/harness.cmake)
+if(TARGET instinct_avr_harness)
+  target_link_libraries(instinct PRIVATE instinct_avr_harness)
+  target_compile_definitions(instinct PRIVATE INSTINCT_BENCH_AVR=1
+                                              INSTINCT_FIRMWARE_DIR="${PROJECT_BINARY_DIR}/firmware/avr")
+endif()
+
 if(BUILD_TESTING)
+  # bench_check runs `instinct bench --format json` and checks its figures;
+  # the firmware tests (firmware/) use it too.
+  add_executable(bench_check test/bench_check.cpp)
+  target_link_libraries(bench_check PRIVATE nlohmann_json::nlohmann_json)
+  instinct_warnings(bench_check)
+  set(bench_plan ${PROJECT_SOURCE_DIR}/plans/latching.inst)
+  set(bench_scn ${PROJECT_SOURCE_DIR}/plans/latching.scenario)
+  add_test(NAME cli.bench_host
+           COMMAND bench_check --instinct $<TARGET_FILE:instinct> --
+                   ${bench_plan} --scenario ${bench_scn} --scenario ${PROJECT_SOURCE_DIR}/plans/ramping.scenario
+                   --target host --repeat 3)
+  add_test(NAME cli.bench_host_image_events
+           COMMAND bench_check --instinct $<TARGET_FILE:instinct> --
+                   ${bench_plan} --scenario ${bench_scn} --target host --engine image --ids 16 --events --repeat 2)
+  if(TARGET instinct_avr_harness)
+    set(bench_no_avr "no bench firmware for atmega2560")
+  else()
+    set(bench_no_avr "only --target host works")
+  endif()
+  add_test(NAME cli.bench_avr_without_firmware
+           COMMAND bench_check --instinct $<TARGET_FILE:instinct> --expect-error ${bench_no_avr} --
+                   ${bench_plan} --scenario ${bench_scn} --target atmega2560 --firmware ${CMAKE_CURRENT_BINARY_DIR}/none)
   add_subdirectory(test)
 endif()

@@ -1,19 +1,16 @@
 # The AVR firmware, from the host build ("AVR from day one").
 #
-# 1. make_firmware_data (a host tool, tools/) turns each program's plan and
-#    scenario into a header: the plan's command lines and its binary image in
-#    PROGMEM, the scenario as tables.
-# 2. firmware/avr is configured with cmake/avr-gcc.cmake as an external project
-#    and builds the core alone and the ELFs for each MCU (see avr/CMakeLists.txt),
-#    printing avr-size of each.
-# 3. Tests: firmware.size (avr-size of everything, and the core against a
-#    budget) and firmware.simavr_trace_* (the harness, harness/, runs each ELF
-#    in simavr and compares its UART output byte for byte with the trace of
-#    `instinct run` on the same plan and scenario).
-#
-# Programs: `plan` is the R5 robot's Plan6 from the corpus when it is there,
-# else the firmware's own plans/demo.inst; `demo` (plans/demo.inst) is built
-# and checked too when `plan` is Plan6.
+# 1. firmware/avr is configured with cmake/avr-gcc.cmake as an external
+#    project and builds the core alone (for its size) and, per MCU, ID width
+#    and plan store, the bench firmware and its baseline (avr/CMakeLists.txt).
+#    The bench firmware takes any plan and scenario over USART0.
+# 2. `instinct bench` (cli/src/commands/bench.cpp) runs it in simavr through
+#    the harness (harness/, linked into `instinct`): it sends the plan and the
+#    scenario, times every call into the core from the marks the firmware
+#    writes, and checks its trace against `instinct run`'s.
+# 3. Tests: firmware.size (avr-size of everything, the core against a
+#    budget) and firmware.bench_* (`instinct bench` on the bundled plans, its
+#    JSON checked by bench_check: trace identity and sane figures).
 include(ExternalProject)
 
 # The tools beside the avr-g++ the top level found.
@@ -34,54 +31,8 @@ set(INSTINCT_FW_CORE_BUDGET 16384 CACHE STRING
 set(INSTINCT_FW_CORE_TARGET 8192 CACHE STRING
     "Bytes of text the core alone should take; firmware.size reports how far it is from it")
 
-# --- the programs: plan file and scenario -----------------------------------
-set(fw_plan6 "${INSTINCT_SHARED_PLANS}/r5/Plan6.inst")
-set(fw_demo_plan "${CMAKE_CURRENT_SOURCE_DIR}/plans/demo.inst")
-set(fw_demo_scenario "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/demo.scn")
-if(EXISTS ${fw_plan6})
-  set(fw_programs plan demo)
-  set(fw_plan_plan ${fw_plan6})
-  set(fw_plan_scenario "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/plan6.scn")
-  message(STATUS "firmware: plan-* run ${fw_plan6}")
-else()
-  set(fw_programs plan)
-  set(fw_plan_plan ${fw_demo_plan})
-  set(fw_plan_scenario ${fw_demo_scenario})
-  message(STATUS "firmware: ${fw_plan6} not found; plan-* run the firmware's own plans/demo.inst")
-endif()
-set(fw_demo_plan_file ${fw_demo_plan})
-set(fw_demo_scenario_file ${fw_demo_scenario})
-set(fw_plan_plan_file ${fw_plan_plan})
-set(fw_plan_scenario_file ${fw_plan_scenario})
-
-# --- 1. the data headers ----------------------------------------------------
-add_executable(make_firmware_data tools/make_firmware_data.cpp)
-target_link_libraries(make_firmware_data PRIVATE instinct_host)
-instinct_warnings(make_firmware_data)
-
-set(fw_data_dir ${CMAKE_CURRENT_BINARY_DIR}/data)
-file(MAKE_DIRECTORY ${fw_data_dir})
-set(fw_stamps)
-foreach(prog IN LISTS fw_programs)
-  set(header ${fw_data_dir}/${prog}_data.h)
-  set(stamp ${fw_data_dir}/${prog}_data.stamp)
-  # The tool rewrites the header only when its contents change, so the
-  # firmware is rebuilt only then; the stamp tells make the step ran.
-  add_custom_command(OUTPUT ${stamp}
-                     BYPRODUCTS ${header}
-                     COMMAND make_firmware_data --plan ${fw_${prog}_plan_file}
-                             --scenario ${fw_${prog}_scenario_file} --out ${header}
-                     COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
-                     DEPENDS make_firmware_data ${fw_${prog}_plan_file} ${fw_${prog}_scenario_file}
-                     COMMENT "Generating the firmware data of '${prog}' from ${fw_${prog}_plan_file}"
-                     VERBATIM)
-  list(APPEND fw_stamps ${stamp})
-endforeach()
-add_custom_target(firmware_data DEPENDS ${fw_stamps})
-
-# --- 2. the AVR build -------------------------------------------------------
+# --- 1. the AVR build -------------------------------------------------------
 set(fw_avr_dir ${CMAKE_CURRENT_BINARY_DIR}/avr)
-string(REPLACE ";" "|" fw_programs_arg "${fw_programs}")
 string(REPLACE ";" "|" fw_mcus_arg "${INSTINCT_FW_MCUS}")
 set(fw_defines_args)
 foreach(mcu IN LISTS INSTINCT_FW_MCUS)
@@ -96,36 +47,29 @@ ExternalProject_Add(firmware_avr
              -DAVR_TOOLCHAIN_PREFIX=${INSTINCT_AVR_PREFIX}
              -DCMAKE_BUILD_TYPE=MinSizeRel
              -DINSTINCT_CORE_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/planner/include
-             -DINSTINCT_FW_DATA_DIR=${fw_data_dir}
-             -DINSTINCT_FW_PROGRAMS=${fw_programs_arg}
              -DINSTINCT_FW_MCUS=${fw_mcus_arg}
              ${fw_defines_args}
   INSTALL_COMMAND ""
   # Always run the inner build: it knows its own dependencies (the core
-  # headers, the sources, the data headers).
+  # headers, the sources).
   BUILD_ALWAYS ON
-  DEPENDS firmware_data
   USES_TERMINAL_BUILD ON)
 
-# What the AVR build makes, for the tests: the event variants exist only
-# where the monitor is compiled in (as in avr/CMakeLists.txt).
+# What the AVR build makes, for the tests.
 set(fw_files)
 set(fw_core_files)
 foreach(mcu IN LISTS INSTINCT_FW_MCUS)
-  set(fw_variants_${mcu} ram image)
-  if(NOT "INSTINCT_MONITOR=0" IN_LIST INSTINCT_FW_DEFINES_${mcu})
-    list(APPEND fw_variants_${mcu} ram-events image-events)
-  endif()
   list(APPEND fw_core_files ${fw_avr_dir}/core-${mcu}.a)
   list(APPEND fw_files ${fw_avr_dir}/core-${mcu}.a ${fw_avr_dir}/core-image-${mcu}.a)
-  foreach(prog IN LISTS fw_programs)
-    foreach(variant IN LISTS fw_variants_${mcu})
-      list(APPEND fw_files ${fw_avr_dir}/${prog}-${variant}-${mcu}.elf)
+  foreach(ids 8 16)
+    foreach(engine ram image)
+      list(APPEND fw_files ${fw_avr_dir}/bench-${engine}-id${ids}-${mcu}.elf
+                           ${fw_avr_dir}/base-${engine}-id${ids}-${mcu}.elf)
     endforeach()
   endforeach()
 endforeach()
 
-# --- 3. the tests -----------------------------------------------------------
+# --- 2. the tests -----------------------------------------------------------
 if(NOT BUILD_TESTING)
   return()
 endif()
@@ -139,59 +83,88 @@ add_test(NAME firmware.size
                  -DTARGET=${INSTINCT_FW_CORE_TARGET}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_size.cmake)
 
-# The harness needs libsimavr. Its pkg-config file requires libelf's, which
-# not every system has (libelf-dev); then look for the library directly.
-find_package(PkgConfig QUIET)
-set(fw_simavr_found OFF)
-if(PkgConfig_FOUND)
-  pkg_check_modules(SIMAVR QUIET IMPORTED_TARGET simavr)
-  if(SIMAVR_FOUND)
-    set(fw_simavr_found ON)
-    set(fw_simavr_target PkgConfig::SIMAVR)
-  endif()
-endif()
-if(NOT fw_simavr_found)
-  find_path(SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
-  find_library(SIMAVR_LIBRARY simavr)
-  if(SIMAVR_INCLUDE_DIR AND SIMAVR_LIBRARY)
-    set(fw_simavr_found ON)
-    add_library(fw_simavr INTERFACE)
-    target_include_directories(fw_simavr SYSTEM INTERFACE ${SIMAVR_INCLUDE_DIR})
-    target_link_libraries(fw_simavr INTERFACE ${SIMAVR_LIBRARY})
-    set(fw_simavr_target fw_simavr)
-    message(STATUS "firmware: pkg-config found no usable simavr (is libelf's .pc missing?); "
-                   "using ${SIMAVR_LIBRARY} and ${SIMAVR_INCLUDE_DIR}")
-  endif()
-endif()
-if(NOT fw_simavr_found)
-  message(STATUS "firmware: simavr (libsimavr-dev) not found; the firmware is built but the "
-                 "firmware.simavr_trace_* tests are not registered")
+if(NOT TARGET instinct_avr_harness OR NOT TARGET bench_check)
+  message(STATUS "firmware: no simavr harness (libsimavr-dev, libelf-dev); the firmware is built but the "
+                 "firmware.bench_* tests are not registered")
   return()
 endif()
 
-add_executable(simavr_trace harness/simavr_trace.cpp)
-target_link_libraries(simavr_trace PRIVATE ${fw_simavr_target})
-instinct_warnings(simavr_trace)
+# fw_bench(NAME PLAN IDS ENGINE MCU [EVENTS] [TWICE] [MAYNOTFIT] SCENARIOS...):
+# one test of `instinct bench ... --format json` through bench_check.
+# MAYNOTFIT: the plan may be too big for the part's RAM (the bench must then
+# say so); Plan6 with 16-bit IDs built from commands needs more than the
+# 328P's 2 KB today.
+function(fw_bench name plan ids engine mcu)
+  set(flags)
+  set(scenarios)
+  foreach(a IN LISTS ARGN)
+    if(a STREQUAL "EVENTS")
+      list(APPEND scenarios --events)
+    elseif(a STREQUAL "TWICE")
+      list(APPEND flags --twice)
+    elseif(a STREQUAL "MAYNOTFIT")
+      list(APPEND flags --allow-error "bytes of RAM")
+    else()
+      list(APPEND scenarios --scenario ${a})
+    endif()
+  endforeach()
+  add_test(NAME firmware.bench_${name}
+           COMMAND bench_check --instinct $<TARGET_FILE:instinct> ${flags} --
+                   ${plan} ${scenarios} --target ${mcu} --engine ${engine} --ids ${ids}
+                   --firmware ${fw_avr_dir})
+  set_tests_properties(firmware.bench_${name} PROPERTIES TIMEOUT 300)
+endfunction()
 
+set(fw_scn ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
+set(fw_plan6 "${INSTINCT_SHARED_PLANS}/r5/Plan6.inst")
+set(fw_diaplan3 "${INSTINCT_SHARED_PLANS}/robotworld/DiaPlan3.inst")
+file(GLOB fw_plan6_random CONFIGURE_DEPENDS ${fw_scn}/plan6-random-*.scn)
 foreach(mcu IN LISTS INSTINCT_FW_MCUS)
-  foreach(prog IN LISTS fw_programs)
-    foreach(variant IN LISTS fw_variants_${mcu})
-      set(events)
-      if(variant MATCHES "events")
-        set(events --events)
-      endif()
-      string(REPLACE "-" "_" v "${variant}")
-      set(name firmware.simavr_trace_${mcu}_${v})
-      if(NOT prog STREQUAL "plan")
-        set(name firmware.simavr_trace_${prog}_${mcu}_${v})
-      endif()
-      add_test(NAME ${name}
-               COMMAND simavr_trace --mcu ${mcu} --elf ${fw_avr_dir}/${prog}-${variant}-${mcu}.elf
-                       --instinct $<TARGET_FILE:instinct> --plan ${fw_${prog}_plan_file}
-                       --scenario ${fw_${prog}_scenario_file} ${events}
-                       --save ${CMAKE_CURRENT_BINARY_DIR}/traces/${prog}-${variant}-${mcu})
-      set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # The firmware's own plan, every engine and width, with and without events.
+  foreach(ids 8 16)
+    foreach(engine core image)
+      fw_bench(demo_${mcu}_${engine}_id${ids} ${CMAKE_CURRENT_SOURCE_DIR}/plans/demo.inst ${ids} ${engine} ${mcu}
+               ${fw_scn}/demo.scn)
     endforeach()
   endforeach()
+  foreach(engine core image)
+    fw_bench(demo_${mcu}_${engine}_events ${CMAKE_CURRENT_SOURCE_DIR}/plans/demo.inst 8 ${engine} ${mcu} EVENTS
+             ${fw_scn}/demo.scn)
+  endforeach()
+  # The project's bundled plans (plans/), each with its scenario.
+  file(GLOB fw_bundled ${PROJECT_SOURCE_DIR}/plans/*.inst)
+  foreach(plan IN LISTS fw_bundled)
+    get_filename_component(stem ${plan} NAME_WE)
+    string(REPLACE "-" "_" tname ${stem})
+    string(REGEX REPLACE "\\.inst$" ".scenario" scn ${plan})
+    fw_bench(${tname}_${mcu}_core_events ${plan} 8 core ${mcu} EVENTS ${scn})
+    fw_bench(${tname}_${mcu}_image ${plan} 8 image ${mcu} ${scn})
+  endforeach()
 endforeach()
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/traces)
+
+# The real plans, when the corpus is there.
+if(EXISTS ${fw_plan6})
+  foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+    foreach(ids 8 16)
+      foreach(engine core image)
+        set(fit)
+        if(mcu STREQUAL "atmega328p")
+          set(fit MAYNOTFIT)
+        endif()
+        fw_bench(plan6_${mcu}_${engine}_id${ids} ${fw_plan6} ${ids} ${engine} ${mcu} ${fit} ${fw_scn}/plan6.scn
+                 ${fw_plan6_random})
+      endforeach()
+    endforeach()
+    foreach(engine core image)
+      fw_bench(plan6_${mcu}_${engine}_events ${fw_plan6} 8 ${engine} ${mcu} EVENTS TWICE ${fw_scn}/plan6.scn)
+    endforeach()
+  endforeach()
+else()
+  message(STATUS "firmware: ${fw_plan6} not found; the Plan6 benches are not registered")
+endif()
+if(EXISTS ${fw_diaplan3})
+  foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+    fw_bench(diaplan3_${mcu}_core_events ${fw_diaplan3} 8 core ${mcu} EVENTS ${fw_scn}/diaplan3.scn)
+    fw_bench(diaplan3_${mcu}_image ${fw_diaplan3} 8 image ${mcu} ${fw_scn}/diaplan3.scn)
+  endforeach()
+endif()

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   instinct::cli::addRun(app);
   instinct::cli::addInfo(app);
+  instinct::cli::addBench(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();
 }

@@ -1,21 +1,20 @@
 # The AVR firmware: a project of its own, configured with the AVR toolchain
 # (cmake/avr-gcc.cmake). The host build (firmware/CMakeLists.txt) runs it as
-# an external project and hands it the generated data headers; it can also be
-# configured alone:
+# an external project; it can also be configured alone:
 #
 #   cmake -S firmware/avr -B build-avr -DCMAKE_TOOLCHAIN_FILE=cmake/avr-gcc.cmake \
-#         -DINSTINCT_CORE_INCLUDE_DIR=planner/include \
-#         -DINSTINCT_FW_DATA_DIR=<dir with plan_data.h> -DINSTINCT_FW_PROGRAMS=plan
+#         -DINSTINCT_CORE_INCLUDE_DIR=planner/include
 #
-# For each MCU it builds, with 8-bit element IDs:
-#   core-<mcu>.a              the core alone: RAM planner + command interpreter
-#                             + engine, instantiated explicitly (core.cpp)
+# For each MCU it builds
+#   core-<mcu>.a              the core alone, 8-bit IDs: RAM planner + command
+#                             interpreter + engine, instantiated explicitly (core.cpp)
 #   core-image-<mcu>.a        the image planner + engine over flash (core_image.cpp)
-#   <prog>-ram-<mcu>.elf      plan sent as text commands, built in RAM, then the scenario
-#   <prog>-image-<mcu>.elf    plan run from its binary image in flash, then the scenario
-#   <prog>-ram-events-<mcu>.elf, <prog>-image-events-<mcu>.elf
-#                             the same with a monitor and every event traced
-#                             (only where the monitor is compiled in)
+# and, for 8- and 16-bit IDs (id8, id16), the bench firmware (bench.cpp),
+# which takes any plan and scenario over USART0:
+#   bench-ram-id<N>-<mcu>.elf    plan sent as text commands, built in RAM
+#   bench-image-id<N>-<mcu>.elf  plan written by the harness into flash as an image
+#   base-<engine>-id<N>-<mcu>.elf  the same without the core (stubs), whose size
+#                             is subtracted to get what the core costs in flash
 # and prints avr-size of all of them.
 cmake_minimum_required(VERSION 3.20)
 project(instinct_firmware LANGUAGES CXX)
@@ -38,19 +37,27 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 set(INSTINCT_CORE_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../../planner/include" CACHE PATH
     "The core's include directory (planner/include)")
-set(INSTINCT_FW_DATA_DIR "" CACHE PATH "Directory of the generated <prog>_data.h headers")
-set(INSTINCT_FW_PROGRAMS "" CACHE STRING "Programs to build, one <prog>_data.h each (a ;-list)")
 set(INSTINCT_FW_MCUS "atmega2560;atmega328p" CACHE STRING "AVR parts to build for")
 # Per-MCU core switches (config.h), e.g. -DINSTINCT_FW_DEFINES_atmega328p=INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0
 foreach(mcu IN LISTS INSTINCT_FW_MCUS)
   set(INSTINCT_FW_DEFINES_${mcu} "" CACHE STRING "Compile definitions of the core for ${mcu}")
 endforeach()
+# Flash kept in the image builds for the plan image the harness writes in:
+# below 32 KB (the largest AVR array) on the 2560, room left for the program on the 328P.
+set(INSTINCT_FW_IMAGE_AREA_atmega2560 30720 CACHE STRING "Bytes of flash for a plan image (ATmega2560)")
+set(INSTINCT_FW_IMAGE_AREA_atmega328p 12288 CACHE STRING "Bytes of flash for a plan image (ATmega328P)")
+foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+  if(NOT DEFINED INSTINCT_FW_IMAGE_AREA_${mcu})
+    set(INSTINCT_FW_IMAGE_AREA_${mcu} 4096)
+  endif()
+endforeach()
 
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-set(fw_sources serial.cpp scenario.cpp memory.cpp)
+set(fw_sources bench.cpp world.cpp serial.cpp memory.cpp)
 set(all_outputs)
+set(fw_elfs)
 
 function(fw_common target mcu)
   avr_target_mcu(${target} ${mcu})
@@ -60,7 +67,7 @@ function(fw_common target mcu)
 endfunction()
 
 foreach(mcu IN LISTS INSTINCT_FW_MCUS)
-  # The core alone, and the image engine alone.
+  # The core alone, and the image engine alone (8-bit IDs), for firmware.size.
   add_library(core-${mcu} STATIC core.cpp)
   add_library(core-image-${mcu} STATIC core_image.cpp)
   foreach(lib core-${mcu} core-image-${mcu})
@@ -69,42 +76,27 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
     list(APPEND all_outputs $<TARGET_FILE:${lib}>)
   endforeach()
 
-  set(monitor ON)
-  if("INSTINCT_MONITOR=0" IN_LIST INSTINCT_FW_DEFINES_${mcu})
-    set(monitor OFF)
-  endif()
-
-  foreach(prog IN LISTS INSTINCT_FW_PROGRAMS)
-    set(header ${INSTINCT_FW_DATA_DIR}/${prog}_data.h)
-    if(NOT EXISTS ${header})
-      message(STATUS "firmware/avr: ${header} not generated yet; the build will make it")
-    endif()
-    set(variants ram image)
-    if(monitor)
-      list(APPEND variants ram-events image-events)
-    endif()
-    foreach(variant IN LISTS variants)
-      set(elf ${prog}-${variant}-${mcu})
-      if(variant MATCHES "^ram")
-        add_executable(${elf} main_ram.cpp ${fw_sources})
-        target_link_libraries(${elf} PRIVATE core-${mcu})
-      else()
-        add_executable(${elf} main_image.cpp ${fw_sources})
-        target_link_libraries(${elf} PRIVATE core-image-${mcu})
-      endif()
-      fw_common(${elf} ${mcu})
-      target_include_directories(${elf} PRIVATE ${INSTINCT_FW_DATA_DIR})
-      target_compile_definitions(${elf} PRIVATE FW_DATA_HEADER="${prog}_data.h")
-      if(variant MATCHES "events")
-        target_compile_definitions(${elf} PRIVATE FW_EVENTS=1)
-      endif()
-      # The generated header is not a source CMake scans; rebuild when it changes.
-      set_property(SOURCE main_ram.cpp main_image.cpp APPEND PROPERTY OBJECT_DEPENDS ${header})
-      target_link_options(${elf} PRIVATE -Wl,-Map=${CMAKE_BINARY_DIR}/${elf}.map)
-      add_custom_command(TARGET ${elf} POST_BUILD
-                         COMMAND ${CMAKE_OBJCOPY} -O ihex -R .eeprom $<TARGET_FILE:${elf}> ${CMAKE_BINARY_DIR}/${elf}.hex
-                         VERBATIM)
-      list(APPEND all_outputs $<TARGET_FILE:${elf}>)
+  # The bench firmware (bench.cpp) and its baseline without the core.
+  foreach(ids 8 16)
+    foreach(engine ram image)
+      foreach(kind bench base)
+        set(elf ${kind}-${engine}-id${ids}-${mcu})
+        add_executable(${elf} ${fw_sources})
+        fw_common(${elf} ${mcu})
+        target_compile_definitions(${elf} PRIVATE FW_ID_BITS=${ids} FW_IMAGE_AREA=${INSTINCT_FW_IMAGE_AREA_${mcu}})
+        if(engine STREQUAL "image")
+          target_compile_definitions(${elf} PRIVATE FW_IMAGE=1)
+        endif()
+        if(kind STREQUAL "base")
+          target_compile_definitions(${elf} PRIVATE FW_BASELINE=1)
+        endif()
+        target_link_options(${elf} PRIVATE -Wl,-Map=${CMAKE_BINARY_DIR}/${elf}.map)
+        add_custom_command(TARGET ${elf} POST_BUILD
+                           COMMAND ${CMAKE_SIZE} --format=avr --mcu=${mcu} $<TARGET_FILE:${elf}>
+                           VERBATIM)
+        list(APPEND all_outputs $<TARGET_FILE:${elf}>)
+        list(APPEND fw_elfs ${elf})
+      endforeach()
     endforeach()
   endforeach()
 endforeach()
@@ -116,17 +108,8 @@ add_custom_target(sizes ALL
                   VERBATIM)
 foreach(mcu IN LISTS INSTINCT_FW_MCUS)
   add_dependencies(sizes core-${mcu} core-image-${mcu})
-  foreach(prog IN LISTS INSTINCT_FW_PROGRAMS)
-    foreach(variant ram image ram-events image-events)
-      if(TARGET ${prog}-${variant}-${mcu})
-        add_dependencies(sizes ${prog}-${variant}-${mcu})
-        add_custom_command(TARGET ${prog}-${variant}-${mcu} POST_BUILD
-                           COMMAND ${CMAKE_SIZE} --format=avr --mcu=${mcu} $<TARGET_FILE:${prog}-${variant}-${mcu}>
-                           VERBATIM)
-      endif()
-    endforeach()
-  endforeach()
 endforeach()
+add_dependencies(sizes ${fw_elfs})
 
 # The list of what was built, for the host build's tests.
 set(manifest)

@@ -12,13 +12,31 @@ void serialBegin() {
   UBRR0L = 0;  // F_CPU / (8 * (0 + 1)) = 2 Mbaud at 16 MHz with U2X
   UCSR0A = _BV(U2X0);
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);  // 8 data bits, no parity, 1 stop bit
-  UCSR0B = _BV(TXEN0);
+  UCSR0B = _BV(TXEN0) | _BV(RXEN0);
 }
 
 void put(char c) {
   while (!(UCSR0A & _BV(UDRE0))) {
   }
   UDR0 = static_cast<uint8_t>(c);
+}
+
+int16_t getLine(char* buf, uint8_t cap) {
+  uint8_t n = 0;
+  bool tooLong = false;
+  for (;;) {
+    while (!(UCSR0A & _BV(RXC0))) {
+    }
+    const char c = static_cast<char>(UDR0);
+    if (c == '\n') break;
+    if (c == '\r') continue;
+    if (n + 1 < cap)
+      buf[n++] = c;
+    else
+      tooLong = true;
+  }
+  buf[n] = '\0';
+  return tooLong ? -1 : n;
 }
 
 void putFlash(const char* text) {

@@ -1,7 +1,8 @@
 # firmware.size: avr-size of the core alone and of every firmware ELF.
 # Fails when one is missing, or when the core alone (each core-<mcu>.a) takes
 # more than BUDGET bytes of text (code + constants in flash); reports how far
-# each is from TARGET.
+# each is from TARGET, and the flash each bench ELF takes beyond its baseline
+# (the same firmware without the core): what the core costs once linked.
 #   cmake -DAVR_SIZE=avr-size -DFILES=a|b|... -DCORE_FILES=a|b -DBUDGET=n -DTARGET=n -P check_size.cmake
 string(REPLACE "|" ";" files "${FILES}")
 string(REPLACE "|" ";" core_files "${CORE_FILES}")
@@ -48,3 +49,28 @@ if(over)
   list(JOIN over "\n  " m)
   message(FATAL_ERROR "firmware.size: the core alone is over its budget of text bytes:\n  ${m}")
 endif()
+
+# The core as linked: text + data of bench-X.elf minus base-X.elf.
+function(flash_of f out)
+  execute_process(COMMAND ${AVR_SIZE} ${f} OUTPUT_VARIABLE o)
+  if(NOT o MATCHES "\n *([0-9]+)[ \t]+([0-9]+)[ \t]+([0-9]+)")
+    message(FATAL_ERROR "firmware.size: cannot read the size of ${f}: ${o}")
+  endif()
+  math(EXPR v "${CMAKE_MATCH_1} + ${CMAKE_MATCH_2}")
+  set(${out} ${v} PARENT_SCOPE)
+endfunction()
+foreach(f IN LISTS files)
+  get_filename_component(name ${f} NAME)
+  if(NOT name MATCHES "^bench-(.*)$")
+    continue()
+  endif()
+  get_filename_component(dir ${f} DIRECTORY)
+  set(base ${dir}/base-${CMAKE_MATCH_1})
+  if(NOT EXISTS ${base})
+    continue()
+  endif()
+  flash_of(${f} with)
+  flash_of(${base} without)
+  math(EXPR core "${with} - ${without}")
+  message("core as linked in ${name}: ${core} bytes of flash (${with} - baseline ${without})")
+endforeach()

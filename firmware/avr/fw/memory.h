@@ -1,7 +1,8 @@
-// RAM for the plan: the free memory between the end of .bss and the stack,
-// handed out once (a robot holds one plan), as `R I` asks for it. At boot
-// every free byte is painted, so that after a run the harness can see how
-// deep the stack went and how much never got touched (memory.cpp).
+// RAM beyond .data and .bss: from the end of .bss up to the stack. The
+// world's tables are taken from its start, then the plan gets the rest as
+// `R I` (or the image's runtime state) asks for it; a robot holds one plan,
+// so every request gets the same block. At boot every free byte is painted
+// (kPaint), so that after a run the harness sees what was never touched.
 #pragma once
 #include <avr/io.h>
 #include <stddef.h>
@@ -9,22 +10,26 @@
 
 namespace fw {
 
-constexpr uint8_t kPaint = 0xA5;
-// Bytes kept free below the stack pointer of the caller when the plan memory
-// is handed out: the deepest the stack may grow from there (commands, plan
-// cycles, the trace output) without running into the plan.
-constexpr size_t kStackReserve = 160;
+// Bytes below the top of RAM that memory is never handed out from: the
+// deepest the stack may grow (main, a command, a plan cycle with its
+// callbacks, the trace output) without running into the plan. The harness
+// checks it held: the lowest SP of a run must stay above planEnd().
+constexpr size_t kStackBudget = RAMEND > 0x1000 ? 1024 : 320;
+// And never closer than this below the stack pointer of the moment.
+constexpr size_t kStackMargin = 32;
 
-// `bytes` at the start of free RAM, or null when they do not fit below the
-// stack with kStackReserve to spare. Every call returns the same block.
+// `bytes` more of free RAM, for good; null when they do not fit.
+uint8_t* take(size_t bytes);
+// `bytes` for the plan after what take() handed out, or null when they do
+// not fit below the stack with kStackReserve to spare.
 uint8_t* planMemory(size_t bytes);
 // PlannerConfig::reserve signature.
 uint8_t* reservePlanMemory(void* context, size_t bytes);
-
-// What the firmware is doing, in GPIOR0 (a spare I/O register), so that the
-// harness can tell the stack depth of each phase apart. Two plain writes to
-// an I/O register; nothing else reads it.
-constexpr uint8_t kPhaseBoot = 0, kPhaseLoad = 1, kPhaseScenario = 2, kPhaseCall = 3;
-inline void phase(uint8_t p) { GPIOR0 = p; }
+// What planMemory() could still hand out.
+size_t freeBytes();
+// Bytes of the last request to planMemory(), granted or not.
+size_t lastRequest();
+// One past the last byte handed out so far (the plan's end once it is in).
+uint16_t memoryEnd();
 
 }  // namespace fw

@@ -1,0 +1,407 @@
+#include "avr_harness.h"
+
+#include <fcntl.h>
+#include <gelf.h>
+#include <libelf.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+#include <avr_uart.h>
+#include <sim_avr.h>
+#include <sim_elf.h>
+#include <sim_io.h>
+#include <sim_irq.h>
+
+#include "../avr/fw/protocol.h"
+
+namespace instinct::avrbench {
+
+ElfInfo readElf(const std::string& path) {
+  ElfInfo info;
+  if (elf_version(EV_CURRENT) == EV_NONE) {
+    info.error = "libelf is out of date";
+    return info;
+  }
+  const int fd = open(path.c_str(), O_RDONLY);
+  if (fd < 0) {
+    info.error = "cannot open " + path;
+    return info;
+  }
+  Elf* e = elf_begin(fd, ELF_C_READ, nullptr);
+  size_t strIndex = 0;
+  if (!e || elf_kind(e) != ELF_K_ELF || elf_getshdrstrndx(e, &strIndex) != 0) {
+    info.error = path + " is not an ELF file";
+    if (e) elf_end(e);
+    close(fd);
+    return info;
+  }
+  for (Elf_Scn* scn = elf_nextscn(e, nullptr); scn; scn = elf_nextscn(e, scn)) {
+    GElf_Shdr sh;
+    if (!gelf_getshdr(scn, &sh)) continue;
+    const char* name = elf_strptr(e, strIndex, sh.sh_name);
+    const std::string n = name ? name : "";
+    const uint32_t size = static_cast<uint32_t>(sh.sh_size);
+    if (n == ".text")
+      info.text += size;
+    else if (n == ".data")
+      info.data += size;
+    else if (n == ".bss" || n == ".noinit")
+      info.bss += size;
+    if (sh.sh_type != SHT_SYMTAB) continue;
+    Elf_Data* d = elf_getdata(scn, nullptr);
+    const size_t count = sh.sh_entsize ? sh.sh_size / sh.sh_entsize : 0;
+    for (size_t i = 0; d && i < count; ++i) {
+      GElf_Sym sym;
+      if (!gelf_getsym(d, static_cast<int>(i), &sym)) continue;
+      const char* sname = elf_strptr(e, sh.sh_link, sym.st_name);
+      if (sname && std::strcmp(sname, FW_IMAGE_SYMBOL) == 0) {
+        info.imageArea = static_cast<uint32_t>(sym.st_value);
+        info.imageAreaBytes = static_cast<uint32_t>(sym.st_size);
+      }
+    }
+  }
+  elf_end(e);
+  close(fd);
+  return info;
+}
+
+namespace {
+
+const char* refusalName(int r) {
+  static const char* const kNames[] = {"none",           "unknown command", "missing field", "extra field",
+                                       "not a number",   "out of range",    "duplicate ID",  "no room",
+                                       "not found",      "read only"};
+  return r >= 0 && r < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[r] : "refused";
+}
+
+// Everything the simulation callbacks see and update.
+struct Probe {
+  avr_t* avr = nullptr;
+  Run* run = nullptr;
+  const Session* session = nullptr;
+
+  // Input: the whole session as text, fed to USART0 whenever its FIFO is empty.
+  std::string input;
+  size_t sent = 0;
+  bool wantsInput = false;
+  // Output: the line being received, and how the session ends.
+  std::string line;
+  bool ended = false;
+  uint32_t planEnd = 0;  // one past the plan's memory, from `!v`
+
+  // Stack pointer, taken when both halves have been written.
+  bool gotLow = false, gotHigh = false;
+  uint16_t lowestSP = 0xFFFF;
+
+  bool inPlan = false, inTimers = false, inLoad = false, inCallback = false;
+  uint64_t start = 0, callbackStart = 0, callbackCycles = 0;
+  uint16_t entrySP = 0, planSP = 0, allSP = 0;
+
+  uint16_t sp() const { return static_cast<uint16_t>(avr->data[fwproto::kSPL] | (avr->data[fwproto::kSPH] << 8)); }
+  void fail(const std::string& why) {
+    if (run->error.empty()) run->error = why;
+  }
+  void reply(const std::string& l);
+};
+
+void Probe::reply(const std::string& l) {
+  std::istringstream in(l.substr(1));
+  std::string what;
+  in >> what;
+  if (what == "fw") {
+    std::string engine;
+    int baseline = 0;
+    in >> engine >> run->idBits >> run->monitor >> run->counters >> baseline;
+    if (baseline) fail(session->elf + " is a baseline build (no core): it cannot run a plan");
+    if ((engine == "i") != session->imageBuild)
+      fail(session->elf + (session->imageBuild ? " takes text commands, not an image" : " takes an image, not text commands"));
+    if (session->events && !run->monitor) fail(session->elf + " has no monitor compiled in: no events");
+  } else if (what == "r") {
+    int n = 0, refusal = 0, field = 0;
+    uint32_t freeBytes = 0, asked = 0;
+    in >> n >> refusal >> field >> freeBytes >> asked;
+    std::ostringstream m;
+    m << "plan line " << n << " refused on the AVR (" << refusalName(refusal);
+    if (field) m << ", field " << field;
+    m << ")";
+    if (n >= 1 && static_cast<size_t>(n) <= session->planLines.size()) m << ": " << session->planLines[n - 1];
+    if (refusal == 7)
+      m << ": the plan needs " << asked << " bytes of RAM, " << freeBytes << " are free (" << run->ramBytes
+        << " in all)";
+    fail(m.str());
+  } else if (what == "k") {
+    int ok = 0;
+    in >> ok;
+    if (!ok) fail("the plan is not well formed on the AVR");
+  } else if (what == "g") {
+    int ok = 0;
+    uint32_t need = 0, freeBytes = 0;
+    in >> ok >> need >> freeBytes;
+    run->planRamBytes = need;
+    if (!ok) {
+      std::ostringstream m;
+      m << "the AVR refused the plan image";
+      if (need > freeBytes) m << ": its runtime state needs " << need << " bytes of RAM, " << freeBytes << " are free";
+      fail(m.str());
+    }
+  } else if (what == "o") {
+    std::string text;
+    std::getline(in >> std::ws, text);
+    run->planRamBytes = static_cast<uint32_t>(std::strtoul(text.c_str(), nullptr, 10));
+  } else if (what == "v") {
+    in >> planEnd;
+  } else if (what == "e") {
+    ended = true;
+  } else {
+    std::string why;
+    std::getline(in >> std::ws, why);
+    fail("the firmware says: " + why);
+  }
+}
+
+void onUartByte(avr_irq_t*, uint32_t value, void* param) {
+  Probe& p = *static_cast<Probe*>(param);
+  const char c = static_cast<char>(value & 0xFF);
+  if (c != '\n') {
+    p.line += c;
+    return;
+  }
+  if (!p.line.empty() && p.line[0] == '!')
+    p.reply(p.line);
+  else
+    p.run->trace += p.line + '\n';
+  p.line.clear();
+}
+
+void onXon(avr_irq_t*, uint32_t, void* param) { static_cast<Probe*>(param)->wantsInput = true; }
+
+void onSPWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+  Probe& p = *static_cast<Probe*>(param);
+  avr->data[addr] = v;
+  (addr == fwproto::kSPL ? p.gotLow : p.gotHigh) = true;
+  if (!(p.gotLow && p.gotHigh)) return;
+  p.gotLow = p.gotHigh = false;
+  const uint16_t sp = p.sp();
+  p.lowestSP = std::min(p.lowestSP, sp);
+  if (!p.inPlan) return;
+  if (!p.inCallback) p.planSP = std::min(p.planSP, sp);
+  p.allSP = std::min(p.allSP, sp);
+}
+
+void onCallMark(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+  Probe& p = *static_cast<Probe*>(param);
+  avr->data[addr] = v;
+  const uint64_t now = avr->cycle;
+  Run& r = *p.run;
+  switch (v) {
+    case fwproto::kMarkPlan:
+      p.inPlan = true;
+      p.start = now;
+      p.callbackCycles = 0;
+      p.entrySP = p.planSP = p.allSP = p.sp();
+      break;
+    case fwproto::kMarkPlanEnd:
+      if (!p.inPlan) break;
+      p.inPlan = false;
+      r.gross.push_back(now - p.start);
+      r.net.push_back(now - p.start - p.callbackCycles);
+      r.stack.push_back(static_cast<uint32_t>(p.entrySP - p.planSP));
+      r.stackWithCallbacks.push_back(static_cast<uint32_t>(p.entrySP - p.allSP));
+      break;
+    case fwproto::kMarkTimers:
+      p.inTimers = true;
+      p.start = now;
+      break;
+    case fwproto::kMarkTimersEnd:
+      if (p.inTimers) r.timers.push_back(now - p.start);
+      p.inTimers = false;
+      break;
+    case fwproto::kMarkLoad:
+      p.inLoad = true;
+      p.start = now;
+      break;
+    case fwproto::kMarkLoadEnd:
+      if (p.inLoad) {
+        r.loadCycles += now - p.start;
+        r.load.push_back(now - p.start);
+      }
+      p.inLoad = false;
+      break;
+    default: p.fail("unknown mark " + std::to_string(v) + " in GPIOR1"); break;
+  }
+}
+
+void onCallbackMark(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+  Probe& p = *static_cast<Probe*>(param);
+  avr->data[addr] = v;
+  if (v == fwproto::kMarkCallback) {
+    p.inCallback = true;
+    p.callbackStart = avr->cycle;
+  } else if (p.inCallback) {
+    p.inCallback = false;
+    p.callbackCycles += avr->cycle - p.callbackStart;
+    if (p.inPlan) ++p.run->callbacks;
+  }
+}
+
+// simavr's own messages: errors to stderr, the rest (the ELF loader's
+// chatter among them) nowhere, so that stdout carries only our output.
+void quietLogger(avr_t*, const int level, const char* format, va_list ap) {
+  if (level > LOG_ERROR) return;
+  std::fputs("simavr: ", stderr);
+  std::vfprintf(stderr, format, ap);
+}
+
+// The session as the lines the firmware reads (fw/protocol.h).
+std::string sessionText(const Session& s) {
+  std::ostringstream o;
+  o << "!w " << s.senseIds.size() << " " << s.actionIds.size() << "\n";
+  for (uint16_t id : s.senseIds) o << "!s " << id << "\n";
+  for (uint16_t id : s.actionIds) o << "!a " << id << "\n";
+  if (s.imageBuild) {
+    o << "!g " << s.image.size() << "\n";
+  } else {
+    for (const std::string& l : s.planLines) o << l << "\n";
+    o << "!k\n!q S S\n";
+  }
+  o << "!v " << (s.events ? 1 : 0) << "\n";
+  for (const host::Directive& d : s.scenario->directives) {
+    switch (d.type) {
+      case host::Directive::Sense: o << "s " << d.a << " " << d.b << "\n"; break;
+      case host::Directive::Action: o << "a " << d.a << " " << d.b << "\n"; break;
+      case host::Directive::Timers: o << "t " << d.a << "\n"; break;
+      case host::Directive::Cycle:
+        if (d.a) o << "c " << d.a << "\n";
+        break;
+    }
+  }
+  o << "!e\n";
+  return o.str();
+}
+
+}  // namespace
+
+Run run(const Session& s) {
+  Run r;
+  Probe p;
+  p.run = &r;
+  p.session = &s;
+  for (const std::string& l : s.planLines)
+    if (l.size() > fwproto::kLineMax) {
+      r.error = "a plan line of " + std::to_string(l.size()) + " characters is longer than the firmware takes (" +
+                std::to_string(fwproto::kLineMax) + "): " + l;
+      return r;
+    }
+  p.input = sessionText(s);
+
+  avr_global_logger_set(quietLogger);
+  elf_firmware_t fw;
+  std::memset(&fw, 0, sizeof fw);
+  if (elf_read_firmware(s.elf.c_str(), &fw) != 0) {
+    r.error = "cannot read " + s.elf;
+    return r;
+  }
+  avr_t* avr = avr_make_mcu_by_name(s.mcu.c_str());
+  if (!avr) {
+    std::free(fw.flash);
+    std::free(fw.eeprom);
+    r.error = "simavr does not know the part '" + s.mcu + "'";
+    return r;
+  }
+  p.avr = avr;
+  avr_init(avr);
+  r.ramBytes = static_cast<uint32_t>(avr->ramend - avr->ioend);
+  avr->log = LOG_ERROR;
+  avr->frequency = s.frequency;
+  avr_load_firmware(avr, &fw);
+  avr->frequency = s.frequency;
+  std::free(fw.flash);  // avr_load_firmware copied them
+  std::free(fw.eeprom);
+
+  if (s.imageBuild) {
+    const ElfInfo info = readElf(s.elf);
+    if (!info.error.empty() || !info.imageAreaBytes) {
+      r.error = s.elf + ": no " FW_IMAGE_SYMBOL " to write the plan image into" +
+                (info.error.empty() ? "" : " (" + info.error + ")");
+    } else if (s.image.size() > info.imageAreaBytes) {
+      r.error = "the plan image (" + std::to_string(s.image.size()) + " bytes) is larger than the firmware's " +
+                FW_IMAGE_SYMBOL " (" + std::to_string(info.imageAreaBytes) + " bytes)";
+    } else {
+      std::memcpy(avr->flash + info.imageArea, s.image.data(), s.image.size());
+    }
+    if (!r.error.empty()) {
+      avr_terminate(avr);
+      return r;
+    }
+  }
+
+  // No console echo of the UART, and no usleep() when the firmware polls it.
+  uint32_t flags = 0;
+  avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+  flags &= ~static_cast<uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+  avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+  avr_irq_t* out = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+  avr_irq_t* in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+  avr_irq_t* xon = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON);
+  if (!out || !in || !xon) {
+    avr_terminate(avr);
+    r.error = "no USART0 on " + s.mcu;
+    return r;
+  }
+  avr_irq_register_notify(out, onUartByte, &p);
+  avr_irq_register_notify(xon, onXon, &p);
+  avr_register_io_write(avr, fwproto::kSPL, onSPWrite, &p);
+  avr_register_io_write(avr, fwproto::kSPH, onSPWrite, &p);
+  avr_register_io_write(avr, fwproto::kGpior1, onCallMark, &p);
+  avr_register_io_write(avr, fwproto::kGpior2, onCallbackMark, &p);
+
+  int state = cpu_Running;
+  while (r.error.empty()) {
+    state = avr_run(avr);
+    if (state == cpu_Done || state == cpu_Crashed) break;
+    // Less than the 64-byte receive FIFO, only when it is empty: nothing is
+    // ever lost, and the firmware reads at the line's speed.
+    if (p.wantsInput && p.sent < p.input.size()) {
+      p.wantsInput = false;
+      const size_t n = std::min<size_t>(32, p.input.size() - p.sent);
+      for (size_t i = 0; i < n; ++i) avr_raise_irq(in, static_cast<uint8_t>(p.input[p.sent + i]));
+      p.sent += n;
+    }
+    if (avr->cycle > s.maxCycles) {
+      r.error = "the firmware ran past " + std::to_string(s.maxCycles) + " cycles";
+      break;
+    }
+  }
+  if (r.error.empty() && state == cpu_Crashed) r.error = "the firmware crashed";
+  if (r.error.empty() && !p.ended) r.error = "the firmware stopped before the end of the session";
+  r.totalCycles = avr->cycle;
+
+  const uint32_t ramStart = static_cast<uint32_t>(avr->ioend) + 1, ramEnd = avr->ramend;
+  r.stackPeak = p.lowestSP <= ramEnd ? ramEnd - p.lowestSP : 0;
+  for (uint32_t a = ramStart; a <= ramEnd;) {
+    if (avr->data[a] != fwproto::kPaint) {
+      ++a;
+      continue;
+    }
+    uint32_t b = a;
+    while (b <= ramEnd && avr->data[b] == fwproto::kPaint) ++b;
+    r.ramUntouched = std::max(r.ramUntouched, b - a);
+    a = b;
+  }
+  if (r.error.empty() && (r.ramUntouched == 0 || p.lowestSP < p.planEnd)) {
+    std::ostringstream m;
+    m << "the stack (down to 0x" << std::hex << p.lowestSP << ") ran into the plan's memory (up to 0x" << p.planEnd
+      << ")";
+    r.error = m.str();
+  }
+  avr_terminate(avr);
+  return r;
+}
+
+}  // namespace instinct::avrbench

@@ -1,0 +1,76 @@
+// The host side of the bench firmware (../avr/bench.cpp): runs one of its
+// ELFs in simavr, sends it a plan and a scenario over USART0 as the R5
+// robot's plan arrived, and measures every call into the core from the
+// marks the firmware writes (../avr/fw/protocol.h):
+//
+//   - CPU cycles of each runPlan, with and without the time inside the
+//     callbacks (GPIOR1 brackets the call, GPIOR2 each callback; cycles are
+//     avr->cycle at each mark, so exact and repeatable);
+//   - each processTimers, and the load (every runCommand and the check, or
+//     the image's attach);
+//   - the stack each plan cycle reaches below the stack pointer it was
+//     called with. avr-gcc moves SP in two byte writes, and an SP read
+//     between them can be up to 255 bytes off, so SP is taken only when both
+//     halves have been written since it was last taken (a push, a call or a
+//     frame set-up each write both);
+//   - RAM never touched (the firmware paints free RAM at boot).
+//
+// The trace lines the firmware prints come back as text, to be compared
+// with the host's.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "instinct/host/scenario.h"
+
+namespace instinct::avrbench {
+
+// Sizes and symbols of a firmware ELF. text, data and bss as avr-size counts
+// them (flash = text + data; static RAM = data + bss, .noinit included).
+struct ElfInfo {
+  std::string error;  // empty when read
+  uint32_t text = 0, data = 0, bss = 0;
+  uint32_t imageArea = 0, imageAreaBytes = 0;  // the image area (image builds), 0 if none
+  uint32_t flash() const { return text + data; }
+  uint32_t staticRam() const { return data + bss; }
+};
+ElfInfo readElf(const std::string& path);
+
+struct Session {
+  std::string mcu;  // simavr part name: atmega2560, atmega328p
+  std::string elf;
+  uint32_t frequency = 16000000;
+  // The world: every sense and action ID the scenario names.
+  std::vector<uint16_t> senseIds, actionIds;
+  // Core builds: the plan's command lines; image builds: the image.
+  std::vector<std::string> planLines;
+  std::vector<uint8_t> image;
+  bool imageBuild = false;
+  const host::Scenario* scenario = nullptr;
+  bool events = false;
+  uint64_t maxCycles = 8000000000ull;  // 500 s of a 16 MHz part
+};
+
+struct Run {
+  std::string error;  // empty when the run went through
+  // From the firmware's first line: ID width, monitor and counters compiled in.
+  int idBits = 0, monitor = 0, counters = 0;
+  std::string trace;  // trace lines, each with its '\n'
+  // Per plan cycle: cycles of the call, of it outside the callbacks, and the
+  // stack below the caller's SP outside callbacks and with them.
+  std::vector<uint64_t> gross, net;
+  std::vector<uint32_t> stack, stackWithCallbacks;
+  uint64_t callbacks = 0;  // callbacks made during plan cycles
+  std::vector<uint64_t> timers;  // per processTimers call
+  // Each call of the load, in order: the command lines then the check, or
+  // the image's attach; and their sum.
+  std::vector<uint64_t> load;
+  uint64_t loadCycles = 0;
+  uint32_t planRamBytes = 0;  // `S S` (core) or the image's runtime state
+  uint32_t ramBytes = 0, ramUntouched = 0, stackPeak = 0;  // stackPeak: deepest below RAMEND, whole run
+  uint64_t totalCycles = 0;
+};
+Run run(const Session& s);
+
+}  // namespace instinct::avrbench
