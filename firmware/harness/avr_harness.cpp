@@ -119,6 +119,9 @@ void Probe::reply(const std::string& l) {
     int baseline = 0;
     in >> engine >> run->idBits >> run->monitor >> run->counters >> baseline;
     if (baseline) fail(session->elf + " is a baseline build (no core): it cannot run a plan");
+    if (run->idBits != session->idBits)
+      fail(session->elf + " is built for " + std::to_string(run->idBits) + "-bit IDs, not " +
+           std::to_string(session->idBits));
     if ((engine == "i") != session->imageBuild)
       fail(session->elf + (session->imageBuild ? " takes text commands, not an image" : " takes an image, not text commands"));
     if (session->events && !run->monitor) fail(session->elf + " has no monitor compiled in: no events");
@@ -361,10 +364,20 @@ Run run(const Session& s) {
   avr_register_io_write(avr, fwproto::kGpior1, onCallMark, &p);
   avr_register_io_write(avr, fwproto::kGpior2, onCallbackMark, &p);
 
+  // Once the firmware has read the whole session (its FIFO empty again after
+  // the last byte), it has a while to finish, not forever.
+  constexpr uint64_t kEndGrace = 20000000;
+  uint64_t deadline = s.maxCycles;
   int state = cpu_Running;
   while (r.error.empty()) {
     state = avr_run(avr);
     if (state == cpu_Done || state == cpu_Crashed) break;
+    if (p.wantsInput && p.sent == p.input.size() && deadline == s.maxCycles)
+      deadline = std::min(s.maxCycles, avr->cycle + kEndGrace);
+    if (avr->cycle > deadline && deadline != s.maxCycles) {
+      r.error = "the firmware read the whole session but did not end";
+      break;
+    }
     // Less than the 64-byte receive FIFO, only when it is empty: nothing is
     // ever lost, and the firmware reads at the line's speed.
     if (p.wantsInput && p.sent < p.input.size()) {

@@ -47,6 +47,7 @@ struct Session {
   std::vector<std::string> planLines;
   std::vector<uint8_t> image;
   bool imageBuild = false;
+  int idBits = 8;  // the firmware must have been built for this width
   const host::Scenario* scenario = nullptr;
   bool events = false;
   uint64_t maxCycles = 8000000000ull;  // 500 s of a 16 MHz part

@@ -424,7 +424,7 @@ int benchHost(const BenchOptions& o, const Loaded& l, Report& rep) {
   rep.text.push_back(t.str());
   rep.text.push_back("processTimers: " + triple(timerStats, 1) + " ns");
   std::ostringstream lt;
-  lt << "load: " << std::fixed << std::setprecision(3) << loadStats.median / 1e6 << " ms median ("
+  lt << "load: " << std::fixed << std::setprecision(1) << loadStats.median / 1e3 << " us median ("
      << (o.engine == "image" ? "attach the image" : std::to_string(l.lines.size()) + " command lines + check") << ")";
   rep.text.push_back(lt.str());
   rep.text.push_back("plan RAM: " + std::to_string(ramBytes) + " bytes (host layout)");
@@ -467,6 +467,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     s.senseIds.assign(senses.begin(), senses.end());
     s.actionIds.assign(actions.begin(), actions.end());
     s.imageBuild = store == "image";
+    s.idBits = o.ids;
     if (s.imageBuild)
       s.image = image;
     else
