@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -281,7 +282,17 @@ class HostCore {
   }
   Status runPlan() { return planner_ ? planner_->runPlan() : image_->runPlan(); }
   void processTimers(uint16_t t) { planner_ ? planner_->processTimers(t) : image_->processTimers(t); }
-  size_t ramBytes() const { return planner_ ? planner_->bytesUsed() : mem_.size(); }
+  // What `S S` says (the plan's RAM), or the image's runtime state.
+  size_t ramBytes() {
+    if (!planner_) return mem_.size();
+    std::string reply;
+    Output out;
+    out.context = &reply;
+    out.line = [](void* c, const char* text, uint8_t n) { static_cast<std::string*>(c)->assign(text, n); };
+    static const char kQuery[] = "S S";
+    runCommand(*planner_, kQuery, sizeof kQuery - 1, &out);
+    return static_cast<size_t>(std::strtoul(reply.c_str(), nullptr, 10));
+  }
 
  private:
   static uint8_t* reserve(void* context, size_t bytes) {
@@ -363,6 +374,11 @@ int benchHost(const BenchOptions& o, const Loaded& l, Report& rep) {
       loadNs.push_back(nsSince(t0));
       world->reset();
       c.setEnv(world->env());
+      // With --events the monitor is on here too, with a callback that does
+      // nothing: the cost of emitting the events, not of printing them.
+      Monitor quiet;
+      quiet.onEvent = [](void*, const MonitorEvent&) {};
+      c.setMonitor(o.events ? &quiet : nullptr);
       double spent = 0;
       for (const host::Directive& d : l.scenarios[i].directives) {
         if (d.type == host::Directive::Cycle) {
