@@ -38,17 +38,29 @@ struct ProblemSink {
   }
 };
 
+// Index of the element with this ID among kind k's records, or count if
+// none: one pointer stepping through the records (the loader's hot loop).
+template <class Id, class Mem>
+Id scanKind(const PlanView<Id, Mem>& v, Kind k, Id id) {
+  const uint8_t* p = v.base[kindIndex(k)];
+  const uint8_t stride = RecordSize<Id>::of(k);
+  const Id n = v.n(k);
+  Id i = 0;
+  for (; i < n; ++i, p += stride)
+    if (readId<Id, Mem>(p) == id) break;
+  return i;
+}
+
 template <class Id, class Mem>
 bool findElement(const PlanView<Id, Mem>& v, Id id, Kind& kind, Id& index) {
   for (uint8_t k = 0; k < kKinds; ++k) {
     const Kind kk = static_cast<Kind>(k);
-    const Id n = v.count.n[k];
-    for (Id i = 0; i < n; ++i)
-      if (v.idOf(kk, i) == id) {
-        kind = kk;
-        index = i;
-        return true;
-      }
+    const Id i = scanKind(v, kk, id);
+    if (i < v.n(kk)) {
+      kind = kk;
+      index = i;
+      return true;
+    }
   }
   return false;
 }

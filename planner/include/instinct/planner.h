@@ -55,6 +55,26 @@ struct PlannerConfig {
   ProblemSink problems;
 };
 
+// The IDs in use, for the duplicate check of every `A` command: a bitmap
+// with 8-bit IDs (32 bytes); with 16-bit IDs the plan is searched instead.
+template <class Id>
+struct IdsInUse {
+  static constexpr bool kKept = false;
+  bool has(Id) const { return false; }
+  void add(Id) {}
+  void clear() {}
+};
+template <>
+struct IdsInUse<uint8_t> {
+  static constexpr bool kKept = true;
+  uint8_t bits[32] = {};
+  bool has(uint8_t id) const { return bits[id >> 3] & (1u << (id & 7)); }
+  void add(uint8_t id) { bits[id >> 3] = static_cast<uint8_t>(bits[id >> 3] | (1u << (id & 7))); }
+  void clear() {
+    for (uint8_t& b : bits) b = 0;
+  }
+};
+
 template <class Id>
 class Planner {
  public:
@@ -126,6 +146,7 @@ class Planner {
         for (Id i = 0; i < engine_.plan_.count.n[k]; ++i) cfg_.idKind[engine_.plan_.idOf(static_cast<Kind>(k), i)] = 0;
 #endif
     for (uint8_t k = 0; k < kKinds; ++k) engine_.plan_.count.n[k] = cap_.n[k] = 0;
+    ids_.clear();
 #if INSTINCT_MONITOR
     engine_.rt_.flaggedElements = 0;
 #endif
@@ -141,7 +162,9 @@ class Planner {
     if (engine_.plan_.count.n[k] >= cap_.n[k]) return Refusal::NoRoom;
     Kind ok = Kind::Action;
     Id oi = 0;
-    if (find(static_cast<Id>(e.f[0]), ok, oi)) return Refusal::DuplicateId;
+    if (IdsInUse<Id>::kKept ? ids_.has(static_cast<Id>(e.f[0])) : find(static_cast<Id>(e.f[0]), ok, oi))
+      return Refusal::DuplicateId;
+    ids_.add(static_cast<Id>(e.f[0]));
     if (linked_) unlink();
     const Id index = engine_.plan_.count.n[k];
     uint8_t* p = rec(e.kind, index);
@@ -183,6 +206,18 @@ class Planner {
     }
 #endif
     return findElement(engine_.plan_, id, kind, index);
+  }
+
+  // find() for an element that must be of kind `want`.
+  bool findAs(Id id, Kind want, Id& index) const {
+#if INSTINCT_ID_DIRECTORY
+    if (cfg_.idKind) {
+      Kind k = Kind::Action;
+      return find(id, k, index) && k == want;
+    }
+#endif
+    index = scanKind(engine_.plan_, want, id);
+    return index < engine_.plan_.n(want);
   }
 
   void describe(Kind k, Id index, ElementFields& out) const {
@@ -257,6 +292,7 @@ class Planner {
   PlannerConfig<Id> cfg_;
   Engine<Id, RamMem> engine_;  // holds the plan view and the runtime
   Counts<Id> cap_ = {};
+  IdsInUse<Id> ids_;
   uint8_t* union_ = nullptr;
   uint8_t* scratch_ = nullptr;  // build form: parent IDs of APEs, then of CEs
   uint16_t planId_ = 0;
@@ -308,9 +344,8 @@ class Planner {
         const Kind want = k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
         uint8_t* parentAt = parentSlot(k, i);
         const Id parent = readId<Id, RamMem>(parentAt);
-        const bool parentFound = find(parent, fk, fi);
-        if (!parentFound || fk != want) {
-          problem(parentFound ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
+        if (!findAs(parent, want, fi)) {
+          problem(find(parent, fk, fi) ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
           continue;
         }
         const Wide<Id> node = want == Kind::Competence ? engine_.plan_.n(Kind::ActionPattern) + fi : fi;
@@ -351,10 +386,12 @@ class Planner {
         swapBytes(rec(k, a), rec(k, b), size);
         swapBytes(parentSlot(k, a), parentSlot(k, b), sizeof(Id));
 #if INSTINCT_MONITOR
+        if (engine_.rt_.flaggedElements) {
         const auto ga = static_cast<typename Runtime<Id>::G>(engine_.rt_.base[kindIndex(k)] + a);
         const uint8_t fa = engine_.rt_.flagsAt(ga);
         engine_.rt_.setFlagsAt(ga, engine_.rt_.flagsAt(static_cast<typename Runtime<Id>::G>(ga - 1)));
         engine_.rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(ga - 1), fa);
+        }
 #endif
       }
     const Wide<Id> from = descending ? engine_.plan_.n(Kind::ActionPattern) : 0;
