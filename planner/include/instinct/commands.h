@@ -35,24 +35,12 @@ struct CommandResult {
 
 namespace detail {
 
-inline bool isSpace(char c) { return c == ' ' || c == '\t'; }
-inline bool isEnd(const char* s, size_t i, size_t len) {
-  return i >= len || s[i] == '\0' || s[i] == '\r' || s[i] == '\n' || (s[i] == '/' && i + 1 < len && s[i + 1] == '/');
-}
-
-// The next token of line[*at, len): its start and length (0 at the end).
-inline size_t nextToken(const char* s, size_t len, size_t& at, size_t& start) {
-  while (!isEnd(s, at, len) && isSpace(s[at])) ++at;
-  start = at;
-  while (!isEnd(s, at, len) && !isSpace(s[at])) ++at;
-  return at - start;
-}
-
-inline bool tokenIs(const char* s, size_t n, const char* word) {
+// Whether the n characters at s spell the flash string word.
+inline bool wordIs(const char* s, size_t n, const char* word) {
   size_t i = 0;
   for (; i < n; ++i)
-    if (!word[i] || s[i] != word[i]) return false;
-  return word[i] == '\0';
+    if (static_cast<char>(flashByte(word + i)) != s[i]) return false;
+  return flashByte(word + i) == 0;
 }
 
 // Field spec of a command, in flash; null when the letters name no command.
@@ -94,27 +82,49 @@ inline char letterOfKind(Kind k) {
 
 // Splits and range-checks one line for ID type Id. Comments (`//`), a CR LF
 // ending, a `PLAN ` prefix and names lines (PELEM, RACTION, RSENSE) are
-// handled here; a refusal names the field and its column.
+// handled here; a refusal names the field and its column. Written for speed:
+// a robot parses every line of its plan at boot.
 template <class Id>
 CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
-  using detail::nextToken;
   CommandResult res;
-  pc = ParsedCommand();
-  size_t at = 0, start = 0;
-  size_t n = nextToken(s, len, at, start);
-  if (n && detail::tokenIs(s + start, n, "PLAN")) n = nextToken(s, len, at, start);
+  pc.group = 0;
+  pc.letter = 0;
+  pc.n = 0;
+  // The text ends at the end, a NUL, CR, LF or `//`.
+  const char* const limit = s + len;
+  const char* end = s;
+  for (; end < limit; ++end) {
+    const char c = *end;
+    if (c == '\0' || c == '\r' || c == '\n' || (c == '/' && end + 1 < limit && end[1] == '/')) break;
+  }
+  const char* p = s;
+  const char* t = s;
+  // The next word: t and its length.
+  auto next = [&]() -> size_t {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    t = p;
+    while (p < end && *p != ' ' && *p != '\t') ++p;
+    return static_cast<size_t>(p - t);
+  };
+  auto column = [&]() { return static_cast<uint16_t>(t - s + 1); };
+  static const char kPlan[] INSTINCT_FLASH = "PLAN";
+  static const char kElem[] INSTINCT_FLASH = "PELEM";
+  static const char kAction[] INSTINCT_FLASH = "RACTION";
+  static const char kSense[] INSTINCT_FLASH = "RSENSE";
+  size_t n = next();
+  if (n == 4 && detail::wordIs(t, n, kPlan)) n = next();
   if (!n) return res;
-  if (detail::tokenIs(s + start, n, "PELEM") || detail::tokenIs(s + start, n, "RACTION") ||
-      detail::tokenIs(s + start, n, "RSENSE"))
-    return res;
-  pc.commandColumn = static_cast<uint16_t>(start + 1);
+  pc.commandColumn = column();
   res.column = pc.commandColumn;
   res.refusal = Refusal::UnknownCommand;
-  if (n != 1) return res;
-  const char group = s[start];
-  n = nextToken(s, len, at, start);
-  if (n != 1) return res;
-  const char letter = s[start];
+  if (n != 1) {
+    if (detail::wordIs(t, n, kElem) || detail::wordIs(t, n, kAction) || detail::wordIs(t, n, kSense))
+      res = CommandResult();
+    return res;
+  }
+  const char group = *t;
+  if (next() != 1) return res;
+  const char letter = *t;
   const char* spec;
   Kind kind = Kind::Action;
   if (group == 'A')
@@ -122,47 +132,46 @@ CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
   else
     spec = detail::commandSpec(group, letter);
   if (!spec) return res;
-  res.refusal = Refusal::None;
-  res.column = 0;
   for (uint8_t f = 0;; ++f) {
     const char type = static_cast<char>(flashByte(spec + f));
-    n = nextToken(s, len, at, start);
+    n = next();
     if (!type) {
-      if (n) res = CommandResult{Refusal::ExtraField, static_cast<uint8_t>(f + 1), static_cast<uint16_t>(start + 1)};
+      if (n) return CommandResult{Refusal::ExtraField, static_cast<uint8_t>(f + 1), column()};
       break;
     }
-    if (!n) {
-      res = CommandResult{Refusal::MissingField, static_cast<uint8_t>(f + 1), static_cast<uint16_t>(start + 1)};
-      break;
-    }
-    const char* t = s + start;
-    size_t i = 0;
-    const bool negative = t[0] == '-';
-    if (negative) ++i;
-    int32_t v = 0;
-    if (i == n) res.refusal = Refusal::NotANumber;
+    if (!n) return CommandResult{Refusal::MissingField, static_cast<uint8_t>(f + 1), column()};
+    const bool negative = *t == '-';
+    size_t i = negative;
+    Refusal bad = i == n ? Refusal::NotANumber : Refusal::None;
+    uint16_t v = 0;
+    bool big = false;  // beyond 65535
     for (; i < n; ++i) {
-      if (t[i] < '0' || t[i] > '9') {
-        res.refusal = Refusal::NotANumber;
+      const uint8_t d = static_cast<uint8_t>(t[i] - '0');
+      if (d > 9) {
+        bad = Refusal::NotANumber;
         break;
       }
-      if (v < 1000000) v = v * 10 + (t[i] - '0');  // saturates far above any range
+      if (v > 6553 || (v == 6553 && d > 5))
+        big = true;
+      else
+        v = static_cast<uint16_t>(v * 10 + d);
     }
-    if (res.refusal == Refusal::None && !fieldFits<Id>(type, negative ? -v : v)) res.refusal = Refusal::OutOfRange;
-    if (res.refusal != Refusal::None) {
-      res.field = static_cast<uint8_t>(f + 1);
-      res.column = static_cast<uint16_t>(start + 1);
-      break;
+    if (bad == Refusal::None) {
+      const uint16_t max = type == 'b'   ? 1
+                           : type == 'c' ? 255
+                           : type == 'u' ? 65535
+                           : type == 's' ? (negative ? 32768 : 32767)
+                                         : IdTraits<Id>::kMax;
+      if (big || v > max || (negative && v && type != 's') || (type == 'i' && v == 0)) bad = Refusal::OutOfRange;
     }
-    pc.v[f] = static_cast<uint16_t>(negative ? -v : v);
-    pc.col[f] = static_cast<uint16_t>(start + 1);
+    if (bad != Refusal::None) return CommandResult{bad, static_cast<uint8_t>(f + 1), column()};
+    pc.v[f] = negative ? static_cast<uint16_t>(-v) : v;
+    pc.col[f] = column();
     pc.n = static_cast<uint8_t>(f + 1);
   }
-  if (res.ok()) {
-    pc.group = group;
-    pc.letter = letter;
-  }
-  return res;
+  pc.group = group;
+  pc.letter = letter;
+  return CommandResult();
 }
 
 namespace detail {

@@ -1,6 +1,6 @@
 // The fields of each element kind, in the order of its `A` command (SPEC §11)
-// — which is also the byte order of its record (plan.h). One table drives the
-// parser's range checks, the record writer and the record reader.
+// — which is also the byte order of its record (plan.h), parent aside. One
+// table drives the parser's range checks, the record writer and the reader.
 #pragma once
 #include "port.h"
 #include "types.h"
@@ -33,19 +33,6 @@ inline const char* fieldSpec(Kind k) {
 template <class Id>
 constexpr uint8_t fieldWidth(char type) {
   return type == 'c' || type == 'b' ? 1 : type == 'u' || type == 's' ? 2 : sizeof(Id);
-}
-
-// Range of a field type; signed values are carried as their 16-bit pattern.
-template <class Id>
-inline bool fieldFits(char type, int32_t v) {
-  switch (type) {
-    case 'i': return v >= 1 && v <= IdTraits<Id>::kMax;
-    case 'c': return v >= 0 && v <= 255;
-    case 'b': return v == 0 || v == 1;
-    case 'u': return v >= 0 && v <= 0xFFFF;
-    case 's': return v >= -32768 && v <= 32767;
-    default: return v >= 0 && v <= IdTraits<Id>::kMax;
-  }
 }
 
 // Element fields in command order; f[0] is the element ID. Signed fields

@@ -155,7 +155,7 @@ class Planner {
   }
 
   // A D/C/A/P/E/L: add one element (fields in command order, already range
-  // checked by the parser, see fieldFits). Refused, the plan unchanged, when
+  // checked by parseCommand). Refused, the plan unchanged, when
   // the ID is taken or no room is left for that kind.
   Refusal add(const ElementFields& e) {
     const uint8_t k = kindIndex(e.kind);
