@@ -30,6 +30,7 @@ target_link_libraries(instinct PRIVATE nlohmann_json::nlohmann_json)
 include(${PROJECT_SOURCE_DIR}/firmware/harness/harness.cmake)
 if(TARGET instinct_avr_harness)
   target_link_libraries(instinct PRIVATE instinct_avr_harness)
+  target_sources(instinct PRIVATE src/commands/bench_profile.cpp)
   target_compile_definitions(instinct PRIVATE INSTINCT_BENCH_AVR=1
                                               INSTINCT_FIRMWARE_DIR="${PROJECT_BINARY_DIR}/firmware/avr")
 endif()
@@ -40,6 +41,10 @@ if(BUILD_TESTING)
   add_executable(bench_check test/bench_check.cpp)
   target_link_libraries(bench_check PRIVATE nlohmann_json::nlohmann_json)
   instinct_warnings(bench_check)
+  # profile_check: the same for `instinct bench --profile` (firmware/ registers its tests).
+  add_executable(profile_check test/profile_check.cpp)
+  target_link_libraries(profile_check PRIVATE nlohmann_json::nlohmann_json)
+  instinct_warnings(profile_check)
   set(bench_plan ${PROJECT_SOURCE_DIR}/plans/latching.inst)
   set(bench_scn ${PROJECT_SOURCE_DIR}/plans/latching.scenario)
   add_test(NAME cli.bench_host

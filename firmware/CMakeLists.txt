@@ -116,6 +116,22 @@ function(fw_bench name plan ids engine mcu)
 endfunction()
 
 set(fw_scn ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
+
+# fw_profile(NAME PLAN ARGS...): `instinct bench PLAN ARGS --profile` through
+# profile_check (self cycles add up to the net figures, runPlan is there, no
+# callback code charged, the figures the same as without --profile).
+function(fw_profile name plan)
+  add_test(NAME firmware.profile_${name}
+           COMMAND profile_check --instinct $<TARGET_FILE:instinct> -- ${plan} ${ARGN} --firmware ${fw_avr_dir})
+  set_tests_properties(firmware.profile_${name} PROPERTIES TIMEOUT 300)
+endfunction()
+foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+  # The firmware's own plan, every callback (the monitor's too), both stores.
+  fw_profile(demo_${mcu}_core ${CMAKE_CURRENT_SOURCE_DIR}/plans/demo.inst --scenario ${fw_scn}/demo.scn
+             --target ${mcu} --events)
+  fw_profile(demo_${mcu}_image_id16 ${CMAKE_CURRENT_SOURCE_DIR}/plans/demo.inst --scenario ${fw_scn}/demo.scn
+             --target ${mcu} --engine image --ids 16 --events)
+endforeach()
 set(fw_plan6 "${INSTINCT_SHARED_PLANS}/r5/Plan6.inst")
 set(fw_diaplan3 "${INSTINCT_SHARED_PLANS}/robotworld/DiaPlan3.inst")
 file(GLOB fw_plan6_random CONFIGURE_DEPENDS ${fw_scn}/plan6-random-*.scn)
@@ -159,6 +175,8 @@ if(EXISTS ${fw_plan6})
       fw_bench(plan6_${mcu}_${engine}_events ${fw_plan6} 8 ${engine} ${mcu} EVENTS TWICE ${fw_scn}/plan6.scn)
     endforeach()
   endforeach()
+  fw_profile(plan6_atmega2560_core ${fw_plan6} --scenario ${fw_scn}/plan6.scn --scenario ${fw_scn}/plan6-random-1.scn
+             --target atmega2560)
 else()
   message(STATUS "firmware: ${fw_plan6} not found; the Plan6 benches are not registered")
 endif()

@@ -5,6 +5,8 @@
 #include <libelf.h>
 #include <unistd.h>
 
+#include <cxxabi.h>
+
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
@@ -21,6 +23,78 @@
 #include "../avr/fw/protocol.h"
 
 namespace instinct::avrbench {
+
+namespace {
+
+struct RawSymbol {
+  std::string name;
+  uint32_t address = 0, bytes = 0;
+  int type = 0, bind = 0;
+  size_t section = 0;
+};
+
+std::string demangle(const std::string& name) {
+  // Only C++ names: __cxa_demangle would read a C name such as "i" as a type.
+  if (name.compare(0, 2, "_Z") != 0) return name;
+  int status = 0;
+  char* d = abi::__cxa_demangle(name.c_str(), nullptr, nullptr, &status);
+  std::string out = status == 0 && d ? d : name;
+  std::free(d);
+  return out;
+}
+
+// Of several symbols at one address, the one that names the code best: a
+// function, then a sized routine, then a global label before a weak one.
+int rank(const RawSymbol& s) {
+  return (s.type == STT_FUNC ? 8 : 0) + (s.bytes ? 4 : 0) + (s.bind == STB_GLOBAL ? 2 : s.bind == STB_WEAK ? 1 : 0);
+}
+
+// The code symbols of .text, one per address, by address; a label with no
+// size runs to the next symbol (or the end of .text).
+std::vector<ElfFunction> codeSymbols(std::vector<RawSymbol> raw, size_t text, uint32_t textEnd) {
+  raw.erase(std::remove_if(raw.begin(), raw.end(),
+                           [&](const RawSymbol& s) {
+                             // Local labels (.do_clear_bss_loop, __udivmodhi4_loop) are inside routines.
+                             return s.section != text || (s.type != STT_FUNC && s.type != STT_NOTYPE) ||
+                                    s.name.empty() || s.name[0] == '.' || (!s.bytes && s.bind == STB_LOCAL);
+                           }),
+            raw.end());
+  std::stable_sort(raw.begin(), raw.end(), [](const RawSymbol& a, const RawSymbol& b) {
+    return a.address != b.address ? a.address < b.address : rank(a) > rank(b);
+  });
+  std::vector<ElfFunction> out;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    if (i && raw[i].address == raw[i - 1].address) continue;
+    ElfFunction f;
+    f.name = demangle(raw[i].name);
+    f.address = raw[i].address;
+    f.bytes = raw[i].bytes;
+    if (!f.bytes) {
+      size_t j = i + 1;
+      while (j < raw.size() && raw[j].address == f.address) ++j;
+      const uint32_t next = j < raw.size() ? raw[j].address : textEnd;
+      f.bytes = next > f.address ? next - f.address : 0;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace
+
+void merge(Profile& into, const Profile& from) {
+  into.cycles += from.cycles;
+  into.entries += from.entries;
+  if (into.functions.size() < from.functions.size()) into.functions.resize(from.functions.size());
+  for (size_t i = 0; i < from.functions.size(); ++i) {
+    ProfileFunction& a = into.functions[i];
+    const ProfileFunction& b = from.functions[i];
+    a.self += b.self;
+    a.inclusive += b.inclusive;
+    a.calls += b.calls;
+    a.stack = std::max(a.stack, b.stack);
+  }
+}
 
 ElfInfo readElf(const std::string& path) {
   ElfInfo info;
@@ -41,18 +115,24 @@ ElfInfo readElf(const std::string& path) {
     close(fd);
     return info;
   }
+  std::vector<RawSymbol> symbols;
+  size_t textSection = 0;
+  uint32_t textEnd = 0;
   for (Elf_Scn* scn = elf_nextscn(e, nullptr); scn; scn = elf_nextscn(e, scn)) {
     GElf_Shdr sh;
     if (!gelf_getshdr(scn, &sh)) continue;
     const char* name = elf_strptr(e, strIndex, sh.sh_name);
     const std::string n = name ? name : "";
     const uint32_t size = static_cast<uint32_t>(sh.sh_size);
-    if (n == ".text")
+    if (n == ".text") {
       info.text += size;
-    else if (n == ".data")
+      textSection = elf_ndxscn(scn);
+      textEnd = static_cast<uint32_t>(sh.sh_addr + sh.sh_size);
+    } else if (n == ".data") {
       info.data += size;
-    else if (n == ".bss" || n == ".noinit")
+    } else if (n == ".bss" || n == ".noinit") {
       info.bss += size;
+    }
     if (sh.sh_type != SHT_SYMTAB) continue;
     Elf_Data* d = elf_getdata(scn, nullptr);
     const size_t count = sh.sh_entsize ? sh.sh_size / sh.sh_entsize : 0;
@@ -64,8 +144,12 @@ ElfInfo readElf(const std::string& path) {
         info.imageArea = static_cast<uint32_t>(sym.st_value);
         info.imageAreaBytes = static_cast<uint32_t>(sym.st_size);
       }
+      if (sname)
+        symbols.push_back({sname, static_cast<uint32_t>(sym.st_value), static_cast<uint32_t>(sym.st_size),
+                           GELF_ST_TYPE(sym.st_info), GELF_ST_BIND(sym.st_info), sym.st_shndx});
     }
   }
+  info.functions = codeSymbols(std::move(symbols), textSection, textEnd);
   elf_end(e);
   close(fd);
   return info;
@@ -79,6 +163,103 @@ const char* refusalName(int r) {
                                        "not found",      "read only"};
   return r >= 0 && r < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[r] : "refused";
 }
+
+// Session::profile: charges each instruction run inside a phase and outside
+// the callbacks to the function its address is in (Profile). Driven by the
+// run loop after every instruction (avr_run runs one) and by the marks.
+struct Profiler {
+  const avr_t* avr = nullptr;
+  std::vector<int32_t> byWord;   // function index of each flash word, -1 when none
+  std::vector<uint32_t> starts;  // first byte address of each function
+  int32_t unknown = 0;           // the index of "no symbol"
+  Profile* phase = nullptr;      // the phase being profiled, null between phases
+  uint16_t callerSP = 0;         // SP at the mark that opened the phase
+  // The shadow call stack: pushed by calls (and tail calls), popped by a
+  // RET/RETI that restores SP to (or above) what it was before the call, so
+  // that a return address pushed and returned to (a push-push-ret jump) is
+  // no return. frames[0] is the function holding the marks.
+  struct Frame {
+    int32_t fn;
+    uint16_t sp;  // before the call
+    bool tail;    // entered by a jump: leaves with the frame below
+  };
+  std::vector<Frame> frames;
+  std::vector<uint64_t> seen;  // per function: the last step it got inclusive cycles, so recursion counts once
+  uint64_t steps = 0;
+
+  void setUp(const avr_t* a, const std::vector<ElfFunction>& fns) {
+    avr = a;
+    byWord.assign((a->flashend + 1u) / 2u, -1);
+    for (size_t i = 0; i < fns.size(); ++i) {
+      starts.push_back(fns[i].address);
+      // By address: a routine inside another's range takes its own words.
+      for (uint32_t w = fns[i].address / 2u; w < (fns[i].address + fns[i].bytes + 1u) / 2u && w < byWord.size(); ++w)
+        byWord[w] = static_cast<int32_t>(i);
+    }
+    unknown = static_cast<int32_t>(fns.size());
+    starts.push_back(UINT32_MAX);
+    seen.assign(fns.size() + 1, 0);
+  }
+  int32_t at(uint32_t pc) const {
+    const uint32_t w = pc / 2u;
+    return w < byWord.size() && byWord[w] >= 0 ? byWord[w] : unknown;
+  }
+  void begin(Profile& p, uint16_t sp, uint32_t pc) {
+    phase = &p;
+    ++p.entries;
+    callerSP = sp;
+    frames.assign(1, Frame{at(pc), 0xFFFF, false});
+  }
+  void end() {
+    phase = nullptr;
+    frames.clear();
+  }
+  // One instruction at pc0 took `cycles`; SP was sp0 before it and is sp1
+  // after, the PC is now pc1.
+  void step(uint32_t pc0, uint64_t cycles, uint16_t sp0, uint32_t pc1, uint16_t sp1) {
+    std::vector<ProfileFunction>& fns = phase->functions;
+    const int32_t f = at(pc0);
+    phase->cycles += cycles;
+    fns[f].self += cycles;
+    // Inclusive: the instruction counts for its function and every function
+    // on the stack as it was while it ran (a CALL is the caller's, a RET the
+    // callee's), each once however deep it recurses.
+    ++steps;
+    seen[f] = steps;
+    fns[f].inclusive += cycles;
+    for (const Frame& fr : frames)
+      if (seen[fr.fn] != steps) {
+        seen[fr.fn] = steps;
+        fns[fr.fn].inclusive += cycles;
+      }
+    const int32_t g = at(pc1);
+    if (sp1 < callerSP) fns[g].stack = std::max(fns[g].stack, static_cast<uint32_t>(callerSP - sp1));
+    const uint16_t op = static_cast<uint16_t>(avr->flash[pc0] | (avr->flash[pc0 + 1] << 8));
+    // CALL, RCALL, ICALL, EICALL; but not `rcall .+0`, which avr-gcc uses to
+    // make room on the stack.
+    const bool call =
+        (op & 0xFE0E) == 0x940E || ((op & 0xF000) == 0xD000 && op != 0xD000) || op == 0x9509 || op == 0x9519;
+    const bool ret = op == 0x9508 || op == 0x9518;  // RET, RETI
+    if (call) {
+      ++fns[g].calls;
+      frames.push_back(Frame{g, sp0, false});
+      return;
+    }
+    if (ret)
+      while (frames.size() > 1 && frames.back().sp <= sp1) frames.pop_back();
+    if (g == f) return;
+    if (!ret && pc1 == starts[g]) {
+      // A jump to a function's first instruction: a tail call, which returns
+      // with the frame it jumped from.
+      ++fns[g].calls;
+      frames.push_back(Frame{g, frames.back().sp, true});
+      return;
+    }
+    // Back inside a function from a routine it jumped to (__tablejump2__
+    // jumps back into the switch): that routine is done.
+    while (frames.size() > 1 && frames.back().tail && frames.back().fn != g) frames.pop_back();
+  }
+};
 
 // Everything the simulation callbacks see and update.
 struct Probe {
@@ -98,6 +279,8 @@ struct Probe {
   // Stack pointer, taken when both halves have been written.
   bool gotLow = false, gotHigh = false;
   uint16_t lowestSP = 0xFFFF;
+  uint16_t takenSP = 0;  // the last SP taken
+  Profiler* prof = nullptr;  // Session::profile
 
   bool inPlan = false, inTimers = false, inLoad = false, inCallback = false;
   uint64_t start = 0, callbackStart = 0, callbackCycles = 0;
@@ -191,6 +374,7 @@ void onSPWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
   if (!(p.gotLow && p.gotHigh)) return;
   p.gotLow = p.gotHigh = false;
   const uint16_t sp = p.sp();
+  p.takenSP = sp;
   p.lowestSP = std::min(p.lowestSP, sp);
   if (!p.inPlan) return;
   if (!p.inCallback) p.planSP = std::min(p.planSP, sp);
@@ -208,6 +392,7 @@ void onCallMark(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
       p.start = now;
       p.callbackCycles = 0;
       p.entrySP = p.planSP = p.allSP = p.sp();
+      if (p.prof) p.prof->begin(r.planProfile, p.entrySP, avr->pc);
       break;
     case fwproto::kMarkPlanEnd:
       if (!p.inPlan) break;
@@ -216,18 +401,22 @@ void onCallMark(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
       r.net.push_back(now - p.start - p.callbackCycles);
       r.stack.push_back(static_cast<uint32_t>(p.entrySP - p.planSP));
       r.stackWithCallbacks.push_back(static_cast<uint32_t>(p.entrySP - p.allSP));
+      if (p.prof) p.prof->end();
       break;
     case fwproto::kMarkTimers:
       p.inTimers = true;
       p.start = now;
+      if (p.prof) p.prof->begin(r.timersProfile, p.sp(), avr->pc);
       break;
     case fwproto::kMarkTimersEnd:
       if (p.inTimers) r.timers.push_back(now - p.start);
       p.inTimers = false;
+      if (p.prof) p.prof->end();
       break;
     case fwproto::kMarkLoad:
       p.inLoad = true;
       p.start = now;
+      if (p.prof) p.prof->begin(r.loadProfile, p.sp(), avr->pc);
       break;
     case fwproto::kMarkLoadEnd:
       if (p.inLoad) {
@@ -235,6 +424,7 @@ void onCallMark(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
         r.load.push_back(now - p.start);
       }
       p.inLoad = false;
+      if (p.prof) p.prof->end();
       break;
     default: p.fail("unknown mark " + std::to_string(v) + " in GPIOR1"); break;
   }
@@ -286,6 +476,52 @@ std::string sessionText(const Session& s) {
   }
   o << "!e\n";
   return o.str();
+}
+
+// The session from the firmware's point of view: run it to the end, feeding
+// USART0. kProfile: hand every instruction to the profiler (a separate
+// instantiation, so that the plain run pays nothing for it).
+template <bool kProfile>
+int drive(avr_t* avr, Probe& p, const Session& s, Run& r, avr_irq_t* in) {
+  // Once the firmware has read the whole session (its FIFO empty again after
+  // the last byte), it has a while to finish, not forever.
+  constexpr uint64_t kEndGrace = 20000000;
+  uint64_t deadline = s.maxCycles;
+  int state = cpu_Running;
+  while (r.error.empty()) {
+    if constexpr (kProfile) {
+      const uint32_t pc = avr->pc;
+      const uint64_t cycle = avr->cycle;
+      const uint16_t sp = p.takenSP;
+      state = avr_run(avr);
+      // The marks open and close a phase during the instruction that writes
+      // them: the opening one is inside it, the closing one not, as for the
+      // cycle counts; the same for a callback's GPIOR2 marks.
+      if (p.prof->phase && !p.inCallback) p.prof->step(pc, avr->cycle - cycle, sp, avr->pc, p.takenSP);
+    } else {
+      state = avr_run(avr);
+    }
+    if (state == cpu_Done || state == cpu_Crashed) break;
+    if (p.wantsInput && p.sent == p.input.size() && deadline == s.maxCycles)
+      deadline = std::min(s.maxCycles, avr->cycle + kEndGrace);
+    if (avr->cycle > deadline && deadline != s.maxCycles) {
+      r.error = "the firmware read the whole session but did not end";
+      break;
+    }
+    // Less than the 64-byte receive FIFO, only when it is empty: nothing is
+    // ever lost, and the firmware reads at the line's speed.
+    if (p.wantsInput && p.sent < p.input.size()) {
+      p.wantsInput = false;
+      const size_t n = std::min<size_t>(32, p.input.size() - p.sent);
+      for (size_t i = 0; i < n; ++i) avr_raise_irq(in, static_cast<uint8_t>(p.input[p.sent + i]));
+      p.sent += n;
+    }
+    if (avr->cycle > s.maxCycles) {
+      r.error = "the firmware ran past " + std::to_string(s.maxCycles) + " cycles";
+      break;
+    }
+  }
+  return state;
 }
 
 }  // namespace
@@ -364,33 +600,24 @@ Run run(const Session& s) {
   avr_register_io_write(avr, fwproto::kGpior1, onCallMark, &p);
   avr_register_io_write(avr, fwproto::kGpior2, onCallbackMark, &p);
 
-  // Once the firmware has read the whole session (its FIFO empty again after
-  // the last byte), it has a while to finish, not forever.
-  constexpr uint64_t kEndGrace = 20000000;
-  uint64_t deadline = s.maxCycles;
-  int state = cpu_Running;
-  while (r.error.empty()) {
-    state = avr_run(avr);
-    if (state == cpu_Done || state == cpu_Crashed) break;
-    if (p.wantsInput && p.sent == p.input.size() && deadline == s.maxCycles)
-      deadline = std::min(s.maxCycles, avr->cycle + kEndGrace);
-    if (avr->cycle > deadline && deadline != s.maxCycles) {
-      r.error = "the firmware read the whole session but did not end";
-      break;
+  Profiler prof;
+  if (s.profile) {
+    const ElfInfo info = readElf(s.elf);
+    if (!info.error.empty()) {
+      avr_terminate(avr);
+      r.error = "cannot read the symbols of " + s.elf + " (" + info.error + ")";
+      return r;
     }
-    // Less than the 64-byte receive FIFO, only when it is empty: nothing is
-    // ever lost, and the firmware reads at the line's speed.
-    if (p.wantsInput && p.sent < p.input.size()) {
-      p.wantsInput = false;
-      const size_t n = std::min<size_t>(32, p.input.size() - p.sent);
-      for (size_t i = 0; i < n; ++i) avr_raise_irq(in, static_cast<uint8_t>(p.input[p.sent + i]));
-      p.sent += n;
-    }
-    if (avr->cycle > s.maxCycles) {
-      r.error = "the firmware ran past " + std::to_string(s.maxCycles) + " cycles";
-      break;
-    }
+    r.functions = info.functions;
+    for (Profile* pr : {&r.planProfile, &r.loadProfile, &r.timersProfile})
+      pr->functions.assign(r.functions.size() + 1, ProfileFunction());
+    // One instruction per avr_run (simavr's default; the profile needs it).
+    avr->run_cycle_limit = 1;
+    prof.setUp(avr, r.functions);
+    p.prof = &prof;
   }
+  p.takenSP = p.sp();
+  const int state = s.profile ? drive<true>(avr, p, s, r, in) : drive<false>(avr, p, s, r, in);
   if (r.error.empty() && state == cpu_Crashed) r.error = "the firmware crashed";
   if (r.error.empty() && !p.ended) r.error = "the firmware stopped before the end of the session";
   r.totalCycles = avr->cycle;

@@ -13,7 +13,9 @@
 //     between them can be up to 255 bytes off, so SP is taken only when both
 //     halves have been written since it was last taken (a push, a call or a
 //     frame set-up each write both);
-//   - RAM never touched (the firmware paints free RAM at boot).
+//   - RAM never touched (the firmware paints free RAM at boot);
+//   - with Session::profile, where those cycles and that stack go, function
+//     by function (Profile, below).
 //
 // The trace lines the firmware prints come back as text, to be compared
 // with the host's.
@@ -26,12 +28,21 @@
 
 namespace instinct::avrbench {
 
+// A piece of code in the ELF's symbol table: a function (STT_FUNC), an
+// assembly routine of libgcc (sized STT_NOTYPE), or a startup label with no
+// size (__init, _exit...), which then runs to the next symbol.
+struct ElfFunction {
+  std::string name;  // demangled
+  uint32_t address = 0, bytes = 0;  // byte address in flash, as simavr's PC
+};
+
 // Sizes and symbols of a firmware ELF. text, data and bss as avr-size counts
 // them (flash = text + data; static RAM = data + bss, .noinit included).
 struct ElfInfo {
   std::string error;  // empty when read
   uint32_t text = 0, data = 0, bss = 0;
   uint32_t imageArea = 0, imageAreaBytes = 0;  // the image area (image builds), 0 if none
+  std::vector<ElfFunction> functions;  // by address, one per address (aliases dropped)
   uint32_t flash() const { return text + data; }
   uint32_t staticRam() const { return data + bss; }
 };
@@ -50,8 +61,28 @@ struct Session {
   int idBits = 8;  // the firmware must have been built for this width
   const host::Scenario* scenario = nullptr;
   bool events = false;
+  bool profile = false;  // fill Run's profiles (steps the CPU with a check after each instruction)
   uint64_t maxCycles = 8000000000ull;  // 500 s of a 16 MHz part
 };
+
+// One function's share of a phase (plan cycles, the load, processTimers),
+// callbacks excluded as in the net figure: each instruction's cycles go to
+// the function its address is in.
+struct ProfileFunction {
+  uint64_t self = 0;       // cycles of the instructions in it
+  uint64_t inclusive = 0;  // ... and while it was on the shadow call stack (each cycle once per function)
+  uint64_t calls = 0;      // CALL/RCALL/ICALL/EICALL into it, and jumps to its first address from elsewhere
+  uint32_t stack = 0;      // deepest bytes below the phase's caller SP with the PC in it
+};
+struct Profile {
+  uint64_t cycles = 0;   // all cycles charged: the phase's net total
+  uint64_t entries = 0;  // calls of the phase (plan cycles, load calls, processTimers calls)
+  // Indexed like ElfInfo::functions, with one more at the end for addresses
+  // no symbol covers; empty when not profiled.
+  std::vector<ProfileFunction> functions;
+};
+// Adds `from` to `into` (the same ELF's profiles, e.g. of several scenarios).
+void merge(Profile& into, const Profile& from);
 
 struct Run {
   std::string error;  // empty when the run went through
@@ -71,6 +102,9 @@ struct Run {
   uint32_t planRamBytes = 0;  // `S S` (core) or the image's runtime state
   uint32_t ramBytes = 0, ramUntouched = 0, stackPeak = 0;  // stackPeak: deepest below RAMEND, whole run
   uint64_t totalCycles = 0;
+  // Session::profile: the plan cycles, the load, the processTimers calls.
+  Profile planProfile, loadProfile, timersProfile;
+  std::vector<ElfFunction> functions;  // what the profiles' indices name
 };
 Run run(const Session& s);
 

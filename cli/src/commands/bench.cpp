@@ -18,6 +18,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <set>
 #include <filesystem>
 #include <sstream>
@@ -28,6 +29,7 @@
 #include "instinct/image.h"
 #if INSTINCT_BENCH_AVR
 #include "avr_harness.h"
+#include "bench_profile.h"
 #endif
 
 #ifndef INSTINCT_FIRMWARE_DIR
@@ -51,6 +53,7 @@ struct BenchOptions {
   std::string firmware = INSTINCT_FIRMWARE_DIR;
   bool events = false;
   int repeat = 0;  // host: 0 picks a number
+  bool profile = false;  // AVR: cycles, calls and stack per function
 };
 
 // --- figures --------------------------------------------------------------------
@@ -468,6 +471,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
   avrbench::Run first;
   uint64_t callbacks = 0;
   uint32_t untouched = UINT32_MAX, stackPeak = 0;
+  avrbench::Profile planProfile, timersProfile;  // --profile: over all scenarios
   json list = json::array();
   for (size_t i = 0; i < l.scenarios.size(); ++i) {
     const host::Scenario& sc = l.scenarios[i];
@@ -490,6 +494,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
       s.planLines = l.lines;
     s.scenario = &sc;
     s.events = o.events;
+    s.profile = o.profile;
     avrbench::Run r = avrbench::run(s);
     if (!r.error.empty()) {
       std::cerr << "instinct bench: " << o.target << ", " << o.scenarios[i] << ": " << r.error << "\n";
@@ -506,6 +511,8 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     callbacks += r.callbacks;
     untouched = std::min(untouched, r.ramUntouched);
     stackPeak = std::max(stackPeak, r.stackPeak);
+    avrbench::merge(planProfile, r.planProfile);
+    avrbench::merge(timersProfile, r.timersProfile);
 
     json sj = scenarioHead(o.scenarios[i], sc);
     sj["net_cycles"] = statsJson(stats(r.net), true);
@@ -605,6 +612,16 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     rep.text.push_back(std::string("flash: ") + (store == "image" ? "core " : "core + command interpreter ") +
                        std::to_string(static_cast<int64_t>(info.flash()) - baseInfo.flash()) + " bytes (" +
                        std::to_string(info.flash()) + " - baseline " + std::to_string(baseInfo.flash()) + ")");
+  if (o.profile) {
+    // The load is the same in every scenario: the first one's.
+    auto sum = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
+    addProfile(j, rep.text, first.functions, {"profile", "plan", "plan cycles", "cycle", &planProfile, sum(net)});
+    addProfile(j, rep.text, first.functions,
+               {"profile_load", "load", "load (runCommand lines and check, or attach)", "call", &first.loadProfile,
+                first.loadCycles});
+    addProfile(j, rep.text, first.functions,
+               {"profile_timers", "timers", "processTimers", "call", &timersProfile, sum(timers)});
+  }
   return 0;
 }
 #endif
@@ -620,6 +637,10 @@ int bench(const BenchOptions& o) {
   rep.j["ids"] = o.ids;
   rep.j["events"] = o.events;
   int rc = 0;
+  if (o.profile && o.target == "host") {
+    std::cerr << "instinct bench: --profile is for the AVR targets\n";
+    return 1;
+  }
   if (o.target == "host") {
     rc = benchHost<Id>(o, l, rep);
   } else {
@@ -666,6 +687,8 @@ void addBench(CLI::App& app) {
   b->add_flag("--events", o->events, "attach a monitor with every event on (the trace gets the event lines)");
   b->add_option("--repeat", o->repeat, "host: repetitions of the scenarios (default: as many as fit in 0.5 s)")
       ->check(CLI::NonNegativeNumber);
+  b->add_flag("--profile", o->profile,
+              "AVR: cycles, calls and stack per function of the firmware (plan cycles, load, processTimers)");
   b->callback([o] { setExitCode(o->ids == 8 ? bench<uint8_t>(*o) : bench<uint16_t>(*o)); });
 }
 
