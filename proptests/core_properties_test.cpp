@@ -632,8 +632,16 @@ void actionCalls(const Observed& o) {
   std::map<uint32_t, bool> lastInProgress;
   for (const CycleObs& cy : o.obs.cycles) {
     size_t calls = 0;
+    std::set<std::pair<int, uint32_t>> read;  // releasers read this cycle, by owner
     for (size_t k = 0; k < cy.evs.size(); ++k) {
       const Ev& e = cy.evs[k];
+      if (e.type == Ev::Monitor && e.m.event == Event::Sense) {
+        const bool first = read.insert({static_cast<int>(e.m.kind), e.m.id}).second;
+        PROP_CHECK(o.kase, "Each releaser is read at most once per cycle (SPEC §4, §7)", first,
+                   "cycle " << cy.number << ": the releaser of " << host::kindName(e.m.kind) << " " << e.m.id
+                            << " was read twice\n"
+                            << o.obs.cycleText(cy));
+      }
       if (e.type != Ev::Call) continue;
       ++calls;
       PROP_CHECK(o.kase, rule, calls == 1,

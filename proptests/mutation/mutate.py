@@ -8,7 +8,7 @@ fails. Prints a table (mutant, rule, killed by) and exits 1 when a mutant
 survived that is not marked equivalent.
 
 Usage: mutate.py --source TOP --work DIR [--only ID ...] [--target T]
-                 [--binary REL] [--rc-params P]
+                 [--binary REL] [--rc-params P] [--timeout S]
 """
 import argparse
 import configparser
@@ -35,6 +35,7 @@ def main():
     ap.add_argument("--rc-params", default="max_success=300", help="RC_PARAMS for each run")
     ap.add_argument("--jobs", default=str(os.cpu_count() or 2))
     ap.add_argument("--report", help="also write the table (markdown) here")
+    ap.add_argument("--timeout", type=int, default=900, help="seconds one suite run may take")
     a = ap.parse_args()
 
     cfg = configparser.ConfigParser(interpolation=None)
@@ -64,7 +65,11 @@ def main():
         b = run(["cmake", "--build", build, "--target", a.target, "-j", a.jobs])
         if b.returncode:
             return None, b.stdout
-        t = run([os.path.join(build, a.binary), "--gtest_fail_fast"], env=env, cwd=build)
+        try:
+            t = run([os.path.join(build, a.binary), "--gtest_fail_fast"], env=env, cwd=build, timeout=a.timeout)
+        except subprocess.TimeoutExpired:
+            # A suite that hangs on a mutant has noticed it, if not politely.
+            return ["a timeout after %d s (the suite hung)" % a.timeout], ""
         failed = sorted(set(re.findall(r"^\[  FAILED  \] ([A-Za-z0-9_]+\.[A-Za-z0-9_/]+)", t.stdout, re.M)))
         return (failed if t.returncode else []), t.stdout
 

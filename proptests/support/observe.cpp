@@ -1,5 +1,8 @@
 #include "support/observe.h"
 
+#include <stdexcept>
+#include <string>
+
 #include <sstream>
 
 #include "instinct/host/plan_file.h"
@@ -163,7 +166,17 @@ class ObservingTarget : public host::TraceTarget {
   bool inCycle_ = false;
 
   void push(const Ev& e) {
-    if (inCycle_) obs_.cycles.back().evs.push_back(e);
+    if (!inCycle_) return;
+    std::vector<Ev>& evs = obs_.cycles.back().evs;
+    evs.push_back(e);
+    // A cycle reads each releaser and runs each element at most once, a few
+    // events each: far more means the core loops (a broken rule must fail
+    // the property, not hang the suite).
+    size_t elements = 0;
+    for (uint8_t k = 0; k < kKinds; ++k) elements += p_.core().counts().n[k];
+    if (evs.size() > 8 * elements + 64)
+      throw std::runtime_error("cycle " + std::to_string(obs_.cycles.size()) + " made more than " +
+                               std::to_string(8 * elements + 64) + " calls and events: the core loops");
   }
 };
 
