@@ -86,62 +86,74 @@ inline char letterOfKind(Kind k) {
 // a robot parses every line of its plan at boot.
 template <class Id>
 CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
-  CommandResult res;
   pc.group = 0;
   pc.letter = 0;
   pc.n = 0;
-  // The text ends at the end, a NUL, CR, LF or `//`.
+  // One pass splits the line into words, up to where the text ends (the end,
+  // NUL, CR, LF or `//`). Most characters cost two comparisons.
+  constexpr uint8_t kMaxWords = 16;  // PLAN, two letters, 12 fields, one too many
+  uint16_t at[kMaxWords];
+  uint8_t length[kMaxWords];
+  uint8_t words = 0;
   const char* const limit = s + len;
-  const char* end = s;
-  for (; end < limit; ++end) {
-    const char c = *end;
-    if (c == '\0' || c == '\r' || c == '\n' || (c == '/' && end + 1 < limit && end[1] == '/')) break;
-  }
   const char* p = s;
-  const char* t = s;
-  // The next word: t and its length.
-  auto next = [&]() -> size_t {
-    while (p < end && (*p == ' ' || *p == '\t')) ++p;
-    t = p;
-    while (p < end && *p != ' ' && *p != '\t') ++p;
-    return static_cast<size_t>(p - t);
-  };
-  auto column = [&]() { return static_cast<uint16_t>(t - s + 1); };
+  for (;;) {
+    while (p < limit && (*p == ' ' || *p == '\t')) ++p;
+    if (p >= limit || *p == '\0' || *p == '\r' || *p == '\n' || (*p == '/' && p + 1 < limit && p[1] == '/')) break;
+    const char* const word = p;
+    for (; p < limit; ++p) {
+      const char c = *p;
+      if (c <= ' ') {
+        if (c == ' ' || c == '\t' || c == '\0' || c == '\r' || c == '\n') break;
+      } else if (c == '/' && p + 1 < limit && p[1] == '/') {
+        break;
+      }
+    }
+    if (words == kMaxWords) break;
+    at[words] = static_cast<uint16_t>(word - s);
+    length[words] = static_cast<uint8_t>(p - word > 255 ? 255 : p - word);
+    ++words;
+  }
+  const uint16_t endColumn = static_cast<uint16_t>(p - s + 1);
   static const char kPlan[] INSTINCT_FLASH = "PLAN";
   static const char kElem[] INSTINCT_FLASH = "PELEM";
   static const char kAction[] INSTINCT_FLASH = "RACTION";
   static const char kSense[] INSTINCT_FLASH = "RSENSE";
-  size_t n = next();
-  if (n == 4 && detail::wordIs(t, n, kPlan)) n = next();
-  if (!n) return res;
-  pc.commandColumn = column();
-  res.column = pc.commandColumn;
-  res.refusal = Refusal::UnknownCommand;
-  if (n != 1) {
+  uint8_t w = 0;
+  if (words && length[0] == 4 && detail::wordIs(s + at[0], 4, kPlan)) w = 1;
+  if (w == words) return CommandResult();
+  const char* t = s + at[w];
+  pc.commandColumn = static_cast<uint16_t>(at[w] + 1);
+  const CommandResult unknown{Refusal::UnknownCommand, 0, pc.commandColumn};
+  if (length[w] != 1) {
+    const uint8_t n = length[w];
     if (detail::wordIs(t, n, kElem) || detail::wordIs(t, n, kAction) || detail::wordIs(t, n, kSense))
-      res = CommandResult();
-    return res;
+      return CommandResult();
+    return unknown;
   }
   const char group = *t;
-  if (next() != 1) return res;
-  const char letter = *t;
+  if (++w == words || length[w] != 1) return unknown;
+  const char letter = s[at[w]];
   const char* spec;
   Kind kind = Kind::Action;
   if (group == 'A')
     spec = kindOfLetter(letter, kind) ? fieldSpec(kind) : nullptr;
   else
     spec = detail::commandSpec(group, letter);
-  if (!spec) return res;
+  if (!spec) return unknown;
   for (uint8_t f = 0;; ++f) {
     const char type = static_cast<char>(flashByte(spec + f));
-    n = next();
+    ++w;
+    const uint16_t col = w < words ? static_cast<uint16_t>(at[w] + 1) : endColumn;
     if (!type) {
-      if (n) return CommandResult{Refusal::ExtraField, static_cast<uint8_t>(f + 1), column()};
+      if (w < words) return CommandResult{Refusal::ExtraField, static_cast<uint8_t>(f + 1), col};
       break;
     }
-    if (!n) return CommandResult{Refusal::MissingField, static_cast<uint8_t>(f + 1), column()};
+    if (w >= words) return CommandResult{Refusal::MissingField, static_cast<uint8_t>(f + 1), col};
+    t = s + at[w];
+    const uint8_t n = length[w];
     const bool negative = *t == '-';
-    size_t i = negative;
+    uint8_t i = negative;
     Refusal bad = i == n ? Refusal::NotANumber : Refusal::None;
     uint16_t v = 0;
     bool big = false;  // beyond 65535
@@ -164,9 +176,9 @@ CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
                                          : IdTraits<Id>::kMax;
       if (big || v > max || (negative && v && type != 's') || (type == 'i' && v == 0)) bad = Refusal::OutOfRange;
     }
-    if (bad != Refusal::None) return CommandResult{bad, static_cast<uint8_t>(f + 1), column()};
+    if (bad != Refusal::None) return CommandResult{bad, static_cast<uint8_t>(f + 1), col};
     pc.v[f] = negative ? static_cast<uint16_t>(-v) : v;
-    pc.col[f] = column();
+    pc.col[f] = col;
     pc.n = static_cast<uint8_t>(f + 1);
   }
   pc.group = group;

@@ -251,6 +251,32 @@ class Planner {
   // (the runtime state is then reset to its initial values).
   bool check() {
     if (!changed_) return wellFormed_;
+    return checkNow();
+  }
+
+  // 1 + the most patterns and competences on one path from a drive; 0 until
+  // the plan has been checked well formed.
+  Id nestingLevels() const { return wellFormed_ ? depth_ : 0; }
+  bool linked() const { return linked_; }
+
+  // State inspection, by kind-local index (see find()). Valid once check()
+  // returned true.
+  const View& view() const { return engine_.plan_; }
+  const Runtime<Id>& runtime() const { return engine_.rt_; }
+  Engine<Id, RamMem>& engine() { return engine_; }
+
+  // One plan cycle (SPEC §4). ERROR without running anything when the plan
+  // is not well formed.
+  Status runPlan() { return ready() ? engine_.runPlan() : ERROR; }
+  void processTimers(uint16_t t) {
+    if (ready()) engine_.processTimers(t);
+  }
+
+ private:
+  // The plan cycle's test: inline, so an unchanged plan costs one flag.
+  bool ready() { return changed_ ? checkNow() : wellFormed_; }
+
+  __attribute__((noinline)) bool checkNow() {
     changed_ = false;
     wellFormed_ = false;
     if (linked_) unlink();
@@ -270,25 +296,6 @@ class Planner {
     return true;
   }
 
-  // One plan cycle (SPEC §4). ERROR without running anything when the plan
-  // is not well formed.
-  Status runPlan() { return check() ? engine_.runPlan() : ERROR; }
-  void processTimers(uint16_t t) {
-    if (check()) engine_.processTimers(t);
-  }
-
-  // 1 + the most patterns and competences on one path from a drive; 0 until
-  // the plan has been checked well formed.
-  Id nestingLevels() const { return wellFormed_ ? depth_ : 0; }
-  bool linked() const { return linked_; }
-
-  // State inspection, by kind-local index (see find()). Valid once check()
-  // returned true.
-  const View& view() const { return engine_.plan_; }
-  const Runtime<Id>& runtime() const { return engine_.rt_; }
-  Engine<Id, RamMem>& engine() { return engine_; }
-
- private:
   PlannerConfig<Id> cfg_;
   Engine<Id, RamMem> engine_;  // holds the plan view and the runtime
   Counts<Id> cap_ = {};
