@@ -376,41 +376,68 @@ class Planner {
     return ok;
   }
 
-  // Stable sort of CE (APE) records by parent node, then priority descending
-  // (order ascending), moving parents and monitor flags along; then the
-  // nodes' firsts.
+  // Groups CE (APE) records under their parent node, plan order kept, by a
+  // counting sort (the firsts hold each node's child count from the check
+  // pass), then sorts each run by priority descending (order ascending),
+  // stably. Monitor flags move with their records. Linear in the plan, as
+  // Dia-exported plans list children in any order.
   void group(Kind k) {
     const Id n = engine_.plan_.n(k);
-    const uint8_t size = RecordSize<Id>::of(k);
-    const bool descending = k == Kind::CompetenceElement;
-    auto parent = [&](Id e) { return readId<Id, RamMem>(parentSlot(k, e)); };
-    auto key = [&](Id e) { return readId<Id, RamMem>(rec(k, e) + 2 * sizeof(Id)); };  // priority or order
-    for (Id i = 1; i < n; ++i)
-      for (Id j = i; j > 0; --j) {
-        const Id a = j, b = static_cast<Id>(j - 1);
-        const Id pa = parent(a), pb = parent(b);
-        if (pa > pb || (pa == pb && (descending ? key(a) <= key(b) : key(a) >= key(b)))) break;
-        swapBytes(rec(k, a), rec(k, b), size);
-        swapBytes(parentSlot(k, a), parentSlot(k, b), sizeof(Id));
-#if INSTINCT_MONITOR
-        if (engine_.rt_.flaggedElements) {
-        const auto ga = static_cast<typename Runtime<Id>::G>(engine_.rt_.base[kindIndex(k)] + a);
-        const uint8_t fa = engine_.rt_.flagsAt(ga);
-        engine_.rt_.setFlagsAt(ga, engine_.rt_.flagsAt(static_cast<typename Runtime<Id>::G>(ga - 1)));
-        engine_.rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(ga - 1), fa);
-        }
-#endif
-      }
-    const Wide<Id> from = descending ? engine_.plan_.n(Kind::ActionPattern) : 0;
-    const Wide<Id> to = descending ? engine_.plan_.nodes() : engine_.plan_.n(Kind::ActionPattern);
-    Id e = 0;
+    const bool ces = k == Kind::CompetenceElement;
+    const Wide<Id> from = ces ? engine_.plan_.n(Kind::ActionPattern) : 0;
+    const Wide<Id> to = ces ? engine_.plan_.nodes() : engine_.plan_.n(Kind::ActionPattern);
+    auto slot = [&](Id e) { return parentSlot(k, e); };
+    // Firsts from the counts; then each element's destination replaces its
+    // parent, and the firsts, advanced past each run, are shifted back.
+    Id at = 0;
     for (Wide<Id> j = from; j < to; ++j) {
-      writeId<Id>(firstSlot(j), e);
-      while (e < n && parent(e) == j) ++e;
+      const Id count = readId<Id, RamMem>(firstSlot(j));
+      writeId<Id>(firstSlot(j), at);
+      at = static_cast<Id>(at + count);
+    }
+    for (Id e = 0; e < n; ++e) {
+      uint8_t* f = firstSlot(readId<Id, RamMem>(slot(e)));
+      const Id d = readId<Id, RamMem>(f);
+      writeId<Id>(f, static_cast<Id>(d + 1));
+      writeId<Id>(slot(e), d);
+    }
+    for (Wide<Id> j = to; j-- > from + 1;) writeId<Id>(firstSlot(j), readId<Id, RamMem>(firstSlot(j - 1)));
+    if (to > from) writeId<Id>(firstSlot(from), 0);
+    // Follow each cycle of the permutation.
+    for (Id e = 0; e < n; ++e)
+      for (Id d; (d = readId<Id, RamMem>(slot(e))) != e;) {
+        swapElements(k, e, d);
+        swapBytes(slot(e), slot(d), sizeof(Id));
+      }
+    // Within each run: priority (order), stably, by adjacent swaps.
+    const bool descending = ces;
+    auto key = [&](Id e) { return readId<Id, RamMem>(rec(k, e) + 2 * sizeof(Id)); };  // priority or order
+    for (Wide<Id> j = from; j < to; ++j) {
+      const Id first = engine_.plan_.nodeFirst(j), end = engine_.plan_.nodeEnd(j);
+      for (Id i = static_cast<Id>(first + 1); i < end; ++i)
+        for (Id m = i; m > first; --m) {
+          const Id a = key(m), b = key(static_cast<Id>(m - 1));
+          if (descending ? a <= b : a >= b) break;
+          swapElements(k, m, static_cast<Id>(m - 1));
+        }
     }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
+#endif
+  }
+  // Swaps two records of kind k and their monitor flags.
+  void swapElements(Kind k, Id a, Id b) {
+    swapBytes(rec(k, a), rec(k, b), RecordSize<Id>::of(k));
+#if INSTINCT_MONITOR
+    Runtime<Id>& rt = engine_.rt_;
+    if (rt.flaggedElements) {
+      const auto ga = static_cast<typename Runtime<Id>::G>(rt.base[kindIndex(k)] + a);
+      const auto gb = static_cast<typename Runtime<Id>::G>(rt.base[kindIndex(k)] + b);
+      const uint8_t fa = rt.flagsAt(ga);
+      rt.setFlagsAt(ga, rt.flagsAt(gb));
+      rt.setFlagsAt(gb, fa);
+    }
 #endif
   }
   static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
