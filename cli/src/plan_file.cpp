@@ -110,6 +110,10 @@ void pushProblem(const PlanDesc& desc, const std::vector<std::string>& lines, co
     case ProblemCode::EmptyPattern: m << "the action pattern has no action pattern elements"; break;
     case ProblemCode::Cycle: m << "it can reach itself through its children (a cycle)"; break;
     case ProblemCode::BadImage: m << "not a valid plan image"; break;
+    case ProblemCode::TooDeep:
+      m << "its child nests " << p.ref << " patterns and competences on one path, more than this build's "
+        << INSTINCT_MAX_DEPTH << " (INSTINCT_MAX_DEPTH)";
+      break;
   }
   diags.push_back({file, lineNo, column, m.str(), false});
 }

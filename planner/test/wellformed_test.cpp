@@ -25,6 +25,7 @@ const char* codeName(ProblemCode c) {
     case ProblemCode::EmptyPattern: return "EmptyPattern";
     case ProblemCode::Cycle: return "Cycle";
     case ProblemCode::BadImage: return "BadImage";
+    case ProblemCode::TooDeep: return "TooDeep";
   }
   return "?";
 }

@@ -20,6 +20,7 @@ enum class ProblemCode : uint8_t {
   EmptyPattern,
   Cycle,
   BadImage,
+  TooDeep,  // more nested nodes on one path than INSTINCT_MAX_DEPTH; ref = how many
 };
 
 struct Problem {
@@ -159,11 +160,17 @@ Id peelPlan(const PlanView<Id, Mem>& v, Runtime<Id>& rt, const ProblemSink& repo
   }
   if (left == 0) {
     Id deepest = 0;
+    bool tooDeep = false;
     for (Id d = 0; d < v.n(Kind::Drive); ++d) {
       const Id h = v.childOf(Kind::Drive, d);
-      if (h >= nA && level[h - nA] > deepest) deepest = level[h - nA];
+      const Id l = h >= nA ? level[h - nA] : 0;
+      if (l > INSTINCT_MAX_DEPTH) {
+        report(Problem{ProblemCode::TooDeep, Kind::Drive, v.idOf(Kind::Drive, d), 2, l});
+        tooDeep = true;
+      }
+      if (l > deepest) deepest = l;
     }
-    return static_cast<Id>(deepest + 1);
+    return tooDeep ? 0 : static_cast<Id>(deepest + 1);
   }
   // What is left reaches a cycle. Node j is on one when the unpeeled nodes
   // it reaches include itself: mark them (levels stay below kMark: a level

@@ -19,6 +19,18 @@
 #define INSTINCT_MONITOR 1
 #endif
 
+// The most patterns and competences on one path from a drive. The engine
+// walks a drive's subtree without recursion and keeps that path in a local
+// array of this many IDs, so a plan cycle's stack does not grow with the
+// plan; a plan nested deeper is refused when it is checked (TooDeep).
+#ifndef INSTINCT_MAX_DEPTH
+#if defined(__AVR__)
+#define INSTINCT_MAX_DEPTH 16
+#else
+#define INSTINCT_MAX_DEPTH 1024
+#endif
+#endif
+
 #if INSTINCT_ID_BITS != 8 && INSTINCT_ID_BITS != 16
 #error "INSTINCT_ID_BITS must be 8 or 16"
 #endif

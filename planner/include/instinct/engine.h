@@ -71,17 +71,21 @@ class Engine {
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
+  int16_t sense_ = 0;  // the value the last releaser read (0 for TR/FL)
+
+  // "No element": element counts stay below the largest ID.
+  static constexpr Id kNone = kMax;
+  using PathDepth = typename DepthOf<(INSTINCT_MAX_DEPTH > 255)>::type;
 
   void sortDrives();
-  Status checkReleaser(uint8_t& latchByte, uint8_t latchBit, Id senseID, uint8_t cmp,
-                       int16_t value, int32_t hysteresis, Kind owner, Id ownerIndex);
-  Status execChild(Id handle);
+  template <bool kDrive>
+  __attribute__((noinline)) bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit);
   Status execDrive(Id d);
-  Status execCE(Id ce);
-  Status execCompetence(Id c);
-  Status execPattern(Id p);
-  Status execAPE(Id e);
   Status execAction(Id a);
+  Id enterPattern(Id p);
+  Status leavePattern(Id p, Status r);
+  Id enterCompetence(Id c);
+  Status leaveCompetence(Id c, Status r);
   Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const;
 
   // Counters and events. They compile to nothing when switched off.
@@ -172,12 +176,9 @@ Status Engine<Id, Mem>::runPlan() {
     }
     if (pass) {
       driveStatus_ = status;
-      const int16_t h = static_cast<int16_t>(status == DriveStatus::Interrupted
-                                                 ? rd<Mem>(rec->flexHysteresis)
-                                                 : rd<Mem>(rec->hysteresis));
-      pass = checkReleaser(s.flags, rtbits::kDriveLatched, static_cast<Id>(rd<Mem>(rec->senseID)),
-                           rd<Mem>(rec->comparator), static_cast<int16_t>(rd<Mem>(rec->senseValue)),
-                           h, Kind::Drive, d) == SUCCESS;
+      const uint8_t* rel = rec->senseID.b;
+      pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched);
+      emit(Event::Sense, Kind::Drive, d, readId<Id, Mem>(rel), sense_);
     }
     if (pass) {
       if (rt_.running && rt_.running != d + 1)
@@ -233,79 +234,96 @@ void Engine<Id, Mem>::processTimers(uint16_t t) {
   }
 }
 
+// Reads a releaser (SPEC §3) laid out from `rel`: senseID, comparator,
+// senseValue, hysteresis, flexHysteresis (16-bit signed in a drive, ID-wide
+// in a CE). Few values are live across the sense callback, so the frame is
+// small; the value read is left in sense_ for the caller's Sense event.
 template <class Id, class Mem>
-Status Engine<Id, Mem>::checkReleaser(uint8_t& latchByte, uint8_t latchBit, Id senseID,
-                                      uint8_t cmp, int16_t value, int32_t h, Kind owner,
-                                      Id ownerIndex) {
+template <bool kDrive>
+bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit) {
+  const uint8_t cmp = Mem::u8(rel + sizeof(Id));
   if (cmp == CMP_TR || cmp == CMP_FL) {
     const bool tr = cmp == CMP_TR;
     latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : (latchByte & ~latchBit));
-    emit(Event::Sense, owner, ownerIndex, senseID, 0);
-    return tr ? SUCCESS : FAIL;
+    sense_ = 0;
+    return tr ? true : false;
   }
   if (driveStatus_ == DriveStatus::NotRunning) latchByte = static_cast<uint8_t>(latchByte & ~latchBit);
-  const int16_t v = env_.readSense(env_.context, senseID);
+  const int16_t v = env_.readSense(env_.context, readId<Id, Mem>(rel));
+  sense_ = v;
+  constexpr uint8_t kHysteresisBytes = kDrive ? 2 : sizeof(Id);
+  const uint8_t* hf = rel + sizeof(Id) + 3;
+  if (driveStatus_ == DriveStatus::Interrupted) hf += kHysteresisBytes;  // flexible latch
+  const int32_t h = kDrive ? static_cast<int32_t>(static_cast<int16_t>(Mem::u16(hf)))
+                           : static_cast<int32_t>(readId<Id, Mem>(hf));
   const bool latched = latchByte & latchBit;
-  int32_t t = value;
+  const int32_t t = static_cast<int16_t>(Mem::u16(rel + sizeof(Id) + 1));
   bool released = false;
-  Status r = FAIL;
-  switch (cmp) {
+  switch (Mem::u8(rel + sizeof(Id))) {
     case CMP_EQ: released = v == t; break;
     case CMP_NE: released = v != t; break;
     case CMP_GT: released = v > (latched ? t - h : t); break;
     case CMP_LT: released = v < (latched ? t + h : t); break;
-    default: r = ERROR; break;
+    default: break;  // a bad comparator never releases
   }
-  if (released) r = SUCCESS;
   latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : (latchByte & ~latchBit));
-  emit(Event::Sense, owner, ownerIndex, senseID, v);
-  return r;
+  return released;
 }
 
 template <class Id, class Mem>
-Status Engine<Id, Mem>::execChild(Id h) {
-  const Id na = plan_.n(Kind::Action);
-  if (h < na) return execAction(h);
-  h = static_cast<Id>(h - na);
-  const Id np = plan_.n(Kind::ActionPattern);
-  if (h < np) return execPattern(h);
-  return execCompetence(static_cast<Id>(h - np));
+bool Engine<Id, Mem>::releases(Id ce) {
+  const uint8_t* rel = plan_.ce(ce)->senseID.b;
+  const bool r = checkReleaser<false>(rel, rt_.ceFlags[ce >> 1],
+                                      static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)));
+  emit(Event::Sense, Kind::CompetenceElement, ce, readId<Id, Mem>(rel), sense_);
+  return r;
 }
 
+// One drive's subtree (SPEC §5-§8), walked without recursion: down through
+// the nodes, each choosing its child element, to an action (or to a node
+// that yields a result at once), then back up, each node turning its child's
+// result into its own. Only the nodes' indices are kept on the way down: a
+// node's chosen element is its `current` slot, which nothing below changes
+// (the plan is acyclic, so a node is on the path once).
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execDrive(Id d) {
+  Id path[INSTINCT_MAX_DEPTH];
+  PathDepth depth = 0;
+  const Id nA = plan_.n(Kind::Action);
+  const Id nP = plan_.n(Kind::ActionPattern);
   executed(Kind::Drive, d);
-  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_.drive(d)->child)));
-  finished(Kind::Drive, d, r);
-  return r;
-}
-
-template <class Id, class Mem>
-Status Engine<Id, Mem>::execAPE(Id e) {
-  executed(Kind::ActionPatternElement, e);
-  const Status r = execChild(static_cast<Id>(rd<Mem>(plan_.ape(e)->child)));
-  finished(Kind::ActionPatternElement, e, r);
-  return r;
-}
-
-template <class Id, class Mem>
-Status Engine<Id, Mem>::execCE(Id ce) {
-  executed(Kind::CompetenceElement, ce);
-  const CERec<Id>* rec = plan_.ce(ce);
-  Status r = execChild(static_cast<Id>(rd<Mem>(rec->child)));
-  Id& retryCount = rt_.retry[ce];
-  if (statusOf(r) == SUCCESS) {
-    retryCount = 0;
-  } else if (statusOf(r) == FAIL) {
-    const Id limit = static_cast<Id>(rd<Mem>(rec->retryLimit));
-    if (limit > 0 && retryCount < limit) {
-      ++retryCount;
-      r = withStatus(r, IN_PROGRESS);
-    } else {
-      retryCount = 0;
+  Id h = static_cast<Id>(rd<Mem>(plan_.drive(d)->child));
+  Status r;
+  for (;;) {
+    if (h < nA) {
+      r = execAction(h);
+      break;
     }
+    const Id j = static_cast<Id>(h - nA);
+    if (j < nP) {
+      const Id e = enterPattern(j);
+      if (e == kNone) {
+        r = ERROR;
+        break;
+      }
+      executed(Kind::ActionPatternElement, e);
+      h = static_cast<Id>(rd<Mem>(plan_.ape(e)->child));
+    } else {
+      const Id ce = enterCompetence(static_cast<Id>(j - nP));
+      if (ce == kNone) {
+        r = FAIL;
+        break;
+      }
+      executed(Kind::CompetenceElement, ce);
+      h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
+    }
+    path[depth++] = j;
   }
-  finished(Kind::CompetenceElement, ce, r);
+  while (depth) {
+    const Id j = path[--depth];
+    r = j < nP ? leavePattern(j, r) : leaveCompetence(static_cast<Id>(j - nP), r);
+  }
+  finished(Kind::Drive, d, r);
   return r;
 }
 
@@ -323,27 +341,30 @@ Status Engine<Id, Mem>::execAction(Id a) {
   return r;
 }
 
+// A pattern's element for this cycle (SPEC §8), or kNone after reporting
+// ERROR. APE states are implicit: those before `current` in the run succeeded.
 template <class Id, class Mem>
-Status Engine<Id, Mem>::execPattern(Id p) {
+Id Engine<Id, Mem>::enterPattern(Id p) {
   executed(Kind::ActionPattern, p);
-  const Id end = plan_.endAPE(p);
-  Id& current = rt_.patternCurrent[p];
-  Id e;
-  if (current) {
-    e = static_cast<Id>(current - 1);
-  } else {
-    // APE states are implicit: those before `current` in the run succeeded.
-    e = plan_.firstAPE(p);
-    if (e >= end || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
-      finished(Kind::ActionPattern, p, ERROR);
-      return ERROR;
-    }
+  const Id current = rt_.patternCurrent[p];
+  if (current) return static_cast<Id>(current - 1);
+  const Id e = plan_.firstAPE(p);
+  if (e >= plan_.endAPE(p) || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
+    finished(Kind::ActionPattern, p, ERROR);
+    return kNone;
   }
-  Status r = execAPE(e);
+  return e;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::leavePattern(Id p, Status r) {
+  Id& current = rt_.patternCurrent[p];
+  const Id e = current ? static_cast<Id>(current - 1) : plan_.firstAPE(p);
+  finished(Kind::ActionPatternElement, e, r);
   switch (statusOf(r)) {
     case SUCCESS: {
       const Id next = static_cast<Id>(e + 1);
-      if (next < end && rd<Mem>(plan_.ape(next)->order) != kMax) {
+      if (next < plan_.endAPE(p) && rd<Mem>(plan_.ape(next)->order) != kMax) {
         current = static_cast<Id>(next + 1);
         r = withStatus(r, IN_PROGRESS);
       } else {
@@ -356,17 +377,6 @@ Status Engine<Id, Mem>::execPattern(Id p) {
   }
   finished(Kind::ActionPattern, p, r);
   return r;
-}
-
-template <class Id, class Mem>
-bool Engine<Id, Mem>::releases(Id ce) {
-  const CERec<Id>* rec = plan_.ce(ce);
-  const int32_t h = driveStatus_ == DriveStatus::Interrupted ? rd<Mem>(rec->flexHysteresis)
-                                                             : rd<Mem>(rec->hysteresis);
-  return checkReleaser(rt_.ceFlags[ce >> 1], static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)),
-                       static_cast<Id>(rd<Mem>(rec->senseID)),
-                       rd<Mem>(rec->comparator), static_cast<int16_t>(rd<Mem>(rec->senseValue)), h,
-                       Kind::CompetenceElement, ce) == SUCCESS;
 }
 
 // Among CEs [first, end) that are NOT_TESTED (or NOT_RELEASED too), the one
@@ -392,17 +402,18 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
   return found;
 }
 
+// The CE a competence runs this cycle (SPEC §7), made its `current`; or
+// kNone after reporting FAIL and clearing the competence.
 template <class Id, class Mem>
-Status Engine<Id, Mem>::execCompetence(Id c) {
+Id Engine<Id, Mem>::enterCompetence(Id c) {
   executed(Kind::Competence, c);
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
   const bool orMode = rd<Mem>(plan_.competence(c)->useOR) != 0;
   Id& current = rt_.competenceCurrent[c];
-  Status r = FAIL;
   Id ce = end;
   if (!current) {
-    // Entry: highest released CE, trying groups from the top (SPEC §7).
+    // Entry: highest released CE, trying groups from the top.
     clearCompetence(first, end);
     for (Id i = first; i < end; ++i) {
       if (cePriority(i) == 0) break;  // quirk: priority 0 is never taken
@@ -431,37 +442,65 @@ Status Engine<Id, Mem>::execCompetence(Id c) {
       }
       ce = next;
       if (ce == end) break;
-      current = static_cast<Id>(ce + 1);
     }
   }
-  if (ce != end) {
-    const Id p = cePriority(ce);
-    r = execCE(ce);
-    switch (statusOf(r)) {
-      case SUCCESS: {
-        setCEState(ce, CEState::Succeeded);
-        const Id next = findNextCE(first, end, orMode ? p + 1u : p, true);
-        if (next != end) {
+  if (ce == end) {
+    finished(Kind::Competence, c, FAIL);
+    current = 0;
+    clearCompetence(first, end);
+    return kNone;
+  }
+  current = static_cast<Id>(ce + 1);
+  return ce;
+}
+
+// The CE's result (retries, SPEC §5), then the competence's (SPEC §7).
+template <class Id, class Mem>
+Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
+  Id& current = rt_.competenceCurrent[c];
+  const Id ce = static_cast<Id>(current - 1);
+  const CERec<Id>* rec = plan_.ce(ce);
+  Id& retryCount = rt_.retry[ce];
+  if (statusOf(r) == SUCCESS) {
+    retryCount = 0;
+  } else if (statusOf(r) == FAIL) {
+    const Id limit = static_cast<Id>(rd<Mem>(rec->retryLimit));
+    if (limit > 0 && retryCount < limit) {
+      ++retryCount;
+      r = withStatus(r, IN_PROGRESS);
+    } else {
+      retryCount = 0;
+    }
+  }
+  finished(Kind::CompetenceElement, ce, r);
+  const Id first = plan_.firstCE(c);
+  const Id end = plan_.endCE(c);
+  const bool orMode = rd<Mem>(plan_.competence(c)->useOR) != 0;
+  const Id p = cePriority(ce);
+  switch (statusOf(r)) {
+    case SUCCESS: {
+      setCEState(ce, CEState::Succeeded);
+      const Id next = findNextCE(first, end, orMode ? p + 1u : p, true);
+      if (next != end) {
+        current = static_cast<Id>(next + 1);
+        r = withStatus(r, IN_PROGRESS);
+      }
+      break;
+    }
+    case IN_PROGRESS:
+      setCEState(ce, CEState::InProgress);
+      current = static_cast<Id>(ce + 1);
+      break;
+    default: {
+      setCEState(ce, statusOf(r) == FAIL ? CEState::Failed : CEState::Errored);
+      if (orMode) {
+        const Id next = findNextCE(first, end, p, true);
+        if (next != end && cePriority(next) == p) {
           current = static_cast<Id>(next + 1);
-          r = withStatus(r, IN_PROGRESS);
+          r = IN_PROGRESS;  // quirk: bare, the data bits are dropped
         }
-        break;
       }
-      case IN_PROGRESS:
-        setCEState(ce, CEState::InProgress);
-        current = static_cast<Id>(ce + 1);
-        break;
-      default: {
-        setCEState(ce, statusOf(r) == FAIL ? CEState::Failed : CEState::Errored);
-        if (orMode) {
-          const Id next = findNextCE(first, end, p, true);
-          if (next != end && cePriority(next) == p) {
-            current = static_cast<Id>(next + 1);
-            r = IN_PROGRESS;  // quirk: bare, the data bits are dropped
-          }
-        }
-        break;
-      }
+      break;
     }
   }
   finished(Kind::Competence, c, r);
