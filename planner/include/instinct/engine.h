@@ -89,40 +89,61 @@ class Engine {
   Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const;
 
   // Counters and events. They compile to nothing when switched off.
-  void executed(Kind k, Id i) {
+  __attribute__((always_inline)) void executed(Kind k, Id i) {
 #if INSTINCT_COUNTERS
     ++rt_.counter(k, i).executions;
 #endif
     emit(Event::Executed, k, i);
   }
   // Emits the event for result r (SPEC §5 step 4) and counts a success.
-  void finished(Kind k, Id i, Status r) {
+  __attribute__((always_inline)) void finished(Kind k, Id i, Status r) {
     static const uint8_t kEventOf[4] = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
 #if INSTINCT_COUNTERS
     if (statusOf(r) == SUCCESS) ++rt_.counter(k, i).successes;
 #endif
     emit(static_cast<Event>(kEventOf[statusOf(r)]), k, i);
   }
-  void emit(Event e, Kind k, Id i, uint16_t senseID = 0, int16_t value = 0) {
+  __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(e, k, i, senseID, value);
+    if (monitorOn_) emitSlow(e, k, i, 0);
 #else
-    (void)e, (void)k, (void)i, (void)senseID, (void)value;
+    (void)e, (void)k, (void)i;
+#endif
+  }
+  // After a releaser: the value it read is in sense_.
+  __attribute__((always_inline)) void emitSense(Kind k, Id i, const uint8_t* rel) {
+#if INSTINCT_MONITOR
+    if (monitorOn_) emitSlow(Event::Sense, k, i, rel);
+#else
+    (void)k, (void)i, (void)rel;
 #endif
   }
 #if INSTINCT_MONITOR
-  void emitSlow(Event e, Kind k, Id i, uint16_t senseID, int16_t value) {
+  // Out of line, so the hot path only tests monitorOn_.
+  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, const uint8_t* rel) {
     if (!((rt_.globalFlags | rt_.monitorFlagsOf(k, i)) & eventBit(e))) return;
-    MonitorEvent ev{e, k, plan_.idOf(k, i), i, senseID, value};
+    const MonitorEvent ev{e, k, plan_.idOf(k, i), i, static_cast<uint16_t>(rel ? readId<Id, Mem>(rel) : 0),
+                          rel ? sense_ : int16_t(0)};
     monitor_->onEvent(monitor_->context, ev);
   }
 #endif
 
+  // A drive's hysteresis is signed 16-bit, a CE's an unsigned ID.
+  template <bool kDrive, class = void>
+  struct HysteresisOf {
+    using type = int16_t;
+  };
+  template <class V>
+  struct HysteresisOf<false, V> {
+    using type = Id;
+  };
+
   CEState ceState(Id ce) const { return rt_.ceState(ce); }
+  // Constant shifts only: a variable shift is a loop on AVR.
   void setCEState(Id ce, CEState s) {
     uint8_t& f = rt_.ceFlags[ce >> 1];
-    const uint8_t shift = (ce & 1) * 4;
-    f = static_cast<uint8_t>((f & ~(rtbits::kCEState << shift)) | (static_cast<uint8_t>(s) << shift));
+    const uint8_t v = static_cast<uint8_t>(s);
+    f = static_cast<uint8_t>((ce & 1) ? (f & ~(rtbits::kCEState << 4)) | (v << 4) : (f & ~rtbits::kCEState) | v);
   }
   Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_.ce(ce)->priority)); }
   void clearCompetence(Id first, Id end) {
@@ -178,7 +199,7 @@ Status Engine<Id, Mem>::runPlan() {
       driveStatus_ = status;
       const uint8_t* rel = rec->senseID.b;
       pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched);
-      emit(Event::Sense, Kind::Drive, d, readId<Id, Mem>(rel), sense_);
+      emitSense(Kind::Drive, d, rel);
     }
     if (pass) {
       if (rt_.running && rt_.running != d + 1)
@@ -234,6 +255,20 @@ void Engine<Id, Mem>::processTimers(uint16_t t) {
   }
 }
 
+// v > t - h and v < t + h (SPEC §3: hysteresis moves a latched threshold)
+// in 16-bit arithmetic: a threshold beyond the int16 range is passed by every
+// value (h > 0) or by none.
+template <class H>
+inline bool aboveLowered(int16_t v, int16_t t, H h) {
+  int16_t x;
+  return __builtin_sub_overflow(t, h, &x) ? h > 0 : v > x;
+}
+template <class H>
+inline bool belowRaised(int16_t v, int16_t t, H h) {
+  int16_t x;
+  return __builtin_add_overflow(t, h, &x) ? h > 0 : v < x;
+}
+
 // Reads a releaser (SPEC §3) laid out from `rel`: senseID, comparator,
 // senseValue, hysteresis, flexHysteresis (16-bit signed in a drive, ID-wide
 // in a CE). Few values are live across the sense callback, so the frame is
@@ -254,16 +289,16 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint
   constexpr uint8_t kHysteresisBytes = kDrive ? 2 : sizeof(Id);
   const uint8_t* hf = rel + sizeof(Id) + 3;
   if (driveStatus_ == DriveStatus::Interrupted) hf += kHysteresisBytes;  // flexible latch
-  const int32_t h = kDrive ? static_cast<int32_t>(static_cast<int16_t>(Mem::u16(hf)))
-                           : static_cast<int32_t>(readId<Id, Mem>(hf));
+  using H = typename HysteresisOf<kDrive>::type;
+  const H h = kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
   const bool latched = latchByte & latchBit;
-  const int32_t t = static_cast<int16_t>(Mem::u16(rel + sizeof(Id) + 1));
+  const int16_t t = static_cast<int16_t>(Mem::u16(rel + sizeof(Id) + 1));
   bool released = false;
   switch (Mem::u8(rel + sizeof(Id))) {
     case CMP_EQ: released = v == t; break;
     case CMP_NE: released = v != t; break;
-    case CMP_GT: released = v > (latched ? t - h : t); break;
-    case CMP_LT: released = v < (latched ? t + h : t); break;
+    case CMP_GT: released = latched ? aboveLowered(v, t, h) : v > t; break;
+    case CMP_LT: released = latched ? belowRaised(v, t, h) : v < t; break;
     default: break;  // a bad comparator never releases
   }
   latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : (latchByte & ~latchBit));
@@ -275,7 +310,7 @@ bool Engine<Id, Mem>::releases(Id ce) {
   const uint8_t* rel = plan_.ce(ce)->senseID.b;
   const bool r = checkReleaser<false>(rel, rt_.ceFlags[ce >> 1],
                                       static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)));
-  emit(Event::Sense, Kind::CompetenceElement, ce, readId<Id, Mem>(rel), sense_);
+  emitSense(Kind::CompetenceElement, ce, rel);
   return r;
 }
 

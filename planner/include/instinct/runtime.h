@@ -61,6 +61,7 @@ struct Runtime {
 #endif
 #if INSTINCT_COUNTERS
   ElementCounters* counters = nullptr;
+  ElementCounters* kindCounters[kKinds] = {};  // counters + base[k]: one load on the hot path
 #endif
 #if INSTINCT_MONITOR
   uint8_t* monitorFlags = nullptr;  // six bits per element, packed
@@ -118,6 +119,7 @@ struct Runtime {
 #endif
 #if INSTINCT_COUNTERS
     counters = reinterpret_cast<ElementCounters*>(buf);
+    for (uint8_t k = 0; k < kKinds; ++k) kindCounters[k] = counters + base[k];
     buf += total(cap) * sizeof(ElementCounters);
 #endif
 #if INSTINCT_MONITOR
@@ -152,8 +154,8 @@ struct Runtime {
   bool checkForCompleteOf(Id a) const { return (checkForComplete[a >> 3] >> (a & 7)) & 1; }
 
 #if INSTINCT_COUNTERS
-  ElementCounters& counter(Kind k, Id i) { return counters[base[kindIndex(k)] + i]; }
-  const ElementCounters& counter(Kind k, Id i) const { return counters[base[kindIndex(k)] + i]; }
+  ElementCounters& counter(Kind k, Id i) { return kindCounters[kindIndex(k)][i]; }
+  const ElementCounters& counter(Kind k, Id i) const { return kindCounters[kindIndex(k)][i]; }
 #endif
 #if INSTINCT_MONITOR
   // One element's six monitor flags (SPEC §10).
