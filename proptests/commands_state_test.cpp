@@ -269,7 +269,7 @@ struct PlannerSut : StoreSut {
   std::vector<uint8_t> buffer, idKind;
   std::vector<Id> idIndex;
   std::unique_ptr<Planner<Id>> planner;
-  PlannerSut(size_t bufferSize, bool directory) : buffer(bufferSize) {
+  PlannerSut(size_t bufferSize, bool directory) : buffer(bufferSize, 0xA5) {  // the planner must not rely on a cleared buffer
     PlannerConfig<Id> cfg;
     cfg.buffer = buffer.data();
     cfg.bufferSize = buffer.size();

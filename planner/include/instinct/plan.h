@@ -118,23 +118,27 @@ struct PlanView {
   Counts<Id> count = {};
 
   Id n(Kind k) const { return count[k]; }
+  // Byte offset of record i of the given size.
+  static size_t scaled(Id i, uint8_t size) {
+    return sizeof(Id) == 1 ? mulU8(static_cast<uint8_t>(i), size) : static_cast<size_t>(i) * size;
+  }
   const DriveRec<Id>* drive(Id i) const {
-    return reinterpret_cast<const DriveRec<Id>*>(base[kindIndex(Kind::Drive)]) + i;
+    return reinterpret_cast<const DriveRec<Id>*>(base[kindIndex(Kind::Drive)] + scaled(i, sizeof(DriveRec<Id>)));
   }
   const CERec<Id>* ce(Id i) const {
-    return reinterpret_cast<const CERec<Id>*>(base[kindIndex(Kind::CompetenceElement)]) + i;
+    return reinterpret_cast<const CERec<Id>*>(base[kindIndex(Kind::CompetenceElement)] + scaled(i, sizeof(CERec<Id>)));
   }
   const CompetenceRec<Id>* competence(Id i) const {
-    return reinterpret_cast<const CompetenceRec<Id>*>(base[kindIndex(Kind::Competence)]) + i;
+    return reinterpret_cast<const CompetenceRec<Id>*>(base[kindIndex(Kind::Competence)] + scaled(i, sizeof(CompetenceRec<Id>)));
   }
   const APERec<Id>* ape(Id i) const {
-    return reinterpret_cast<const APERec<Id>*>(base[kindIndex(Kind::ActionPatternElement)]) + i;
+    return reinterpret_cast<const APERec<Id>*>(base[kindIndex(Kind::ActionPatternElement)] + scaled(i, sizeof(APERec<Id>)));
   }
   const ActionRec<Id>* action(Id i) const {
-    return reinterpret_cast<const ActionRec<Id>*>(base[kindIndex(Kind::Action)]) + i;
+    return reinterpret_cast<const ActionRec<Id>*>(base[kindIndex(Kind::Action)] + scaled(i, sizeof(ActionRec<Id>)));
   }
   const uint8_t* record(Kind k, Id i) const {
-    return base[kindIndex(k)] + static_cast<size_t>(i) * RecordSize<Id>::of(k);
+    return base[kindIndex(k)] + scaled(i, RecordSize<Id>::of(k));
   }
   Id idOf(Kind k, Id i) const { return readId<Id, Mem>(record(k, i)); }
   // The child handle of a Drive, CE or APE record.

@@ -12,6 +12,18 @@
 
 namespace instinct {
 
+// a * b for two bytes. On AVR one MUL: with a constant b, -Os would shift
+// in a loop instead (16 cycles for a 16-byte drive record).
+inline uint16_t mulU8(uint8_t a, uint8_t b) {
+#if defined(__AVR__)
+  uint16_t r;
+  __asm__("mul %1, %2\n\tmov %A0, r0\n\tmov %B0, r1\n\tclr r1" : "=r"(r) : "r"(a), "r"(b) : "r0");
+  return r;
+#else
+  return static_cast<uint16_t>(a * b);
+#endif
+}
+
 // Plan bytes in ordinary data memory.
 struct RamMem {
   static uint8_t u8(const uint8_t* p) { return *p; }
