@@ -145,6 +145,7 @@ class Engine {
     const uint8_t v = static_cast<uint8_t>(s);
     f = static_cast<uint8_t>((ce & 1) ? (f & ~(rtbits::kCEState << 4)) | (v << 4) : (f & ~rtbits::kCEState) | v);
   }
+  bool isOr(Id c) const { return rd<Mem>(plan_.competence(c)->useOR) != 0; }
   Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_.ce(ce)->priority)); }
   void clearCompetence(Id first, Id end) {
     for (Id i = first; i < end; ++i) setCEState(i, CEState::NotTested);
@@ -281,7 +282,7 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint
     const bool tr = cmp == CMP_TR;
     latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : (latchByte & ~latchBit));
     sense_ = 0;
-    return tr ? true : false;
+    return tr;
   }
   if (driveStatus_ == DriveStatus::NotRunning) latchByte = static_cast<uint8_t>(latchByte & ~latchBit);
   const int16_t v = env_.readSense(env_.context, readId<Id, Mem>(rel));
@@ -444,7 +445,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
   executed(Kind::Competence, c);
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
-  const bool orMode = rd<Mem>(plan_.competence(c)->useOR) != 0;
+  const bool orMode = isOr(c);
   Id& current = rt_.competenceCurrent[c];
   Id ce = end;
   if (!current) {
@@ -510,7 +511,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
   finished(Kind::CompetenceElement, ce, r);
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
-  const bool orMode = rd<Mem>(plan_.competence(c)->useOR) != 0;
+  const bool orMode = isOr(c);
   const Id p = cePriority(ce);
   switch (statusOf(r)) {
     case SUCCESS: {
