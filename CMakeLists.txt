@@ -49,3 +49,6 @@ if(INSTINCT_FIRMWARE)
                    "the AVR firmware and its tests are skipped")
   endif()
 endif()
+# After cli/ and firmware/: the report runs `instinct`, and the release
+# gate's tests need the firmware.
+add_subdirectory(reports)

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -362,6 +363,36 @@ TEST_F(Cli, InfoPrintsCountsHighestIdAndBytes) {
     }
   EXPECT_TRUE(found) << r.out;
   EXPECT_NE(r.out.find("flash/EEPROM image"), std::string::npos);
+}
+
+// --format json (the reports read it): the plan's totals per layout and the
+// bytes one element of each kind adds, which add up to the totals.
+TEST_F(Cli, InfoAsJsonGivesTotalsAndBytesPerElementKind) {
+  file("p.inst", kPlan);
+  const Result r = run("info p.inst --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["elements"], 3);
+  EXPECT_EQ(j["counts"]["drives"], 1);
+  EXPECT_EQ(j["counts"]["actions"], 2);
+  EXPECT_EQ(j["fits_8bit"], true);
+  EXPECT_EQ(j["layouts"]["ids8"]["records"], 24);
+  EXPECT_EQ(j["layouts"]["ids16"]["records"], 35);
+  EXPECT_EQ(j["per_element"]["ids8"]["drive"]["records"], 16.0);
+  EXPECT_EQ(j["per_element"]["ids16"]["action"]["records"], 6.0);
+  for (const char* w : {"ids8", "ids16"}) {
+    const nlohmann::json& t = j["layouts"][w];
+    const nlohmann::json& d = j["per_element"][w]["drive"];
+    const nlohmann::json& a = j["per_element"][w]["action"];
+    EXPECT_EQ(t["records"].get<double>(), d["records"].get<double>() + 2 * a["records"].get<double>()) << w;
+    EXPECT_EQ(t["counters"].get<double>(), d["counters"].get<double>() + 2 * a["counters"].get<double>()) << w;
+    // An action's runtime state is one bit: a plan's total rounds up to bytes.
+    const double perElement = d["ram_plan"]["with_counters"].get<double>() + 2 * a["ram_plan"]["with_counters"].get<double>();
+    EXPECT_GE(t["ram_plan"]["with_counters"].get<double>(), perElement) << w;
+    EXPECT_LT(t["ram_plan"]["with_counters"].get<double>(), perElement + 1) << w;
+    EXPECT_EQ(t["image"]["flash"].get<double>(), t["records"].get<double>() + t["image_header"].get<double>()) << w;
+    EXPECT_LT(t["image"]["ram_without_counters"].get<double>(), t["ram_plan"]["without_counters"].get<double>()) << w;
+  }
 }
 
 TEST_F(Cli, InfoOnAPlanThatNeedsSixteenBits) {

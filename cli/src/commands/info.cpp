@@ -1,6 +1,7 @@
 // instinct info: element counts, highest ID and bytes per layout.
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "instinct/host/footprint.h"
@@ -22,6 +23,55 @@ bool load(const InfoOptions& o, host::HostPlanner<Id>& p, host::Diagnostics& dia
   return p.loadFile(o.plan, o.lenient, diags);
 }
 
+// One layout's figures, as JSON. The per-element figures are fractional (an
+// action's runtime state is one bit), the plan's totals whole bytes.
+nlohmann::ordered_json layoutJson(const host::Footprint& f, size_t per) {
+  auto v = [per](size_t bytes) {
+    return per == 1 ? nlohmann::ordered_json(bytes) : nlohmann::ordered_json(static_cast<double>(bytes) / per);
+  };
+  nlohmann::ordered_json j;
+  j["records"] = v(f.records);
+  j["runtime"] = v(f.runtime);
+  j["counters"] = v(f.counters);
+  j["monitor_flags"] = v(f.monitorFlags);
+  j["ram_plan"] = {{"without_counters", v(f.ramLayout(false))}, {"with_counters", v(f.ramLayout(true))}};
+  // The header is per image, not per element: left out of the per-element figure.
+  j["image"] = {{"flash", per == 1 ? v(f.imageBytes()) : v(f.records)},
+                {"ram_without_counters", v(f.imageRam(false))},
+                {"ram_with_counters", v(f.imageRam(true))}};
+  return j;
+}
+
+// `--format json`: the kv figures plus the bytes one element of each kind
+// adds, for the reports (reports/SCHEMA.md). Every figure comes from
+// host::footprint, the one place that knows the layout: per kind, the
+// footprint of 1000 elements of that kind alone, divided by 1000.
+int infoJson(const InfoOptions& o, const host::PlanDesc& plan, uint16_t highestId, bool fits8) {
+  const char* keys[] = {"actions", "patterns", "competences", "competence_elements", "pattern_elements", "drives"};
+  const char* kinds[] = {"action", "action_pattern", "competence", "competence_element", "action_pattern_element", "drive"};
+  nlohmann::ordered_json j;
+  j["plan"] = o.plan;
+  j["lenient"] = o.lenient;
+  j["elements"] = plan.elements.size();
+  for (uint8_t k = 0; k < kKinds; ++k) j["counts"][keys[k]] = plan.count(static_cast<Kind>(k));
+  j["highest_id"] = highestId;
+  j["fits_8bit"] = fits8;
+  for (int bits : {8, 16}) {
+    const std::string w = "ids" + std::to_string(bits);
+    j["layouts"][w] = layoutJson(host::footprint(plan, bits), 1);
+    j["layouts"][w]["image_header"] = host::footprint(plan, bits).imageHeader;
+  }
+  constexpr size_t kMany = 1000;
+  for (int bits : {8, 16})
+    for (uint8_t k = 0; k < kKinds; ++k) {
+      size_t n[6] = {};
+      n[k] = kMany;
+      j["per_element"]["ids" + std::to_string(bits)][kinds[k]] = layoutJson(host::footprint(n, bits), kMany);
+    }
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 int info(const InfoOptions& o) {
   // Load with 16-bit IDs, which holds every plan; say whether 8 bits would.
   host::Diagnostics diags16, diags8;
@@ -36,6 +86,7 @@ int info(const InfoOptions& o) {
     if (d.warning) std::cerr << d.str() << "\n";
   const host::PlanDesc& plan = p16.desc();
   const host::Footprint f8 = host::footprint(plan, 8), f16 = host::footprint(plan, 16);
+  if (o.format == "json") return infoJson(o, plan, p16.core().highestId(), fits8);
   if (o.format == "kv") {
     // One key=value a line, for scripts.
     std::cout << "plan=" << o.plan << "\nelements=" << plan.elements.size() << "\n";
@@ -91,8 +142,8 @@ void addInfo(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Element counts, highest ID and the bytes the plan takes per layout");
   cmd->add_option("plan", o->plan, "plan file (.inst)")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning");
-  cmd->add_option("--format", o->format, "text (for a person) or kv (key=value lines, for scripts)")
-      ->check(CLI::IsMember({"text", "kv"}));
+  cmd->add_option("--format", o->format, "text (for a person), kv (key=value lines, for scripts) or json (with bytes per element kind)")
+      ->check(CLI::IsMember({"text", "kv", "json"}));
   cmd->callback([o] { setExitCode(info(*o)); });
 }
 
