@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "shell_run.h"
+
 namespace {
 
 using json = nlohmann::json;
@@ -34,37 +36,10 @@ void expect(bool ok, const std::string& what) {
   std::cerr << "bench_check: FAILED: " << what << "\n";
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result runCommand(const std::string& cmd) {
-  char errName[] = "/tmp/bench_check_XXXXXX";
-  const int fd = mkstemp(errName);
-  Result r;
-  if (fd < 0) return r;
-  close(fd);
-  FILE* p = popen((cmd + " 2> " + shellQuote(errName)).c_str(), "r");
-  if (!p) return r;
-  char buf[65536];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (FILE* e = std::fopen(errName, "r")) {
-    while ((n = fread(buf, 1, sizeof buf, e)) > 0) r.err.append(buf, n);
-    std::fclose(e);
-  }
-  std::remove(errName);
-  return r;
-}
+using Result = instinct::test::ShellResult;
+Result runCommand(const std::string& cmd) { return instinct::test::runShell(cmd); }
+using instinct::test::shellQuote;
 
 bool has(const json& j, const char* key) { return j.is_object() && j.contains(key); }
 

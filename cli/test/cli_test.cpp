@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "shell_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,11 +29,7 @@ std::string readAll(const fs::path& p) {
   return s.str();
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using instinct::test::shellQuote;
 
 // A scratch folder for plan and scenario files, removed afterwards.
 class Cli : public ::testing::Test {

@@ -27,6 +27,8 @@
 #include <string>
 #include <vector>
 
+#include "shell_run.h"
+
 namespace {
 
 using json = nlohmann::json;
@@ -39,25 +41,14 @@ void expect(bool ok, const std::string& what) {
   std::cerr << "profile_check: FAILED: " << what << "\n";
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 // stdout of a shell command (stderr passes through); status -1 if it did not run.
 std::string runCommand(const std::string& cmd, int& status) {
-  status = -1;
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[65536];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int s = pclose(p);
-  status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return out;
+  const instinct::test::ShellResult r = instinct::test::runShell(cmd, true);
+  status = r.status;
+  return r.out;
 }
+using instinct::test::shellQuote;
 
 bool has(const json& j, const char* key) { return j.is_object() && j.contains(key); }
 
