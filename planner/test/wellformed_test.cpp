@@ -184,6 +184,37 @@ TEST(Wellformed_Accepted, DeepChainIsAccepted) {
   EXPECT_EQ(rig.actions, std::vector<uint16_t>{1});
 }
 
+// D -> P1 -> P2 -> ... -> Pn -> A, as 16-bit commands.
+void buildPatternChain(Rig<uint16_t>& rig, int n) {
+  const std::string nodes = std::to_string(n);
+  rig.build({("R I " + nodes + " " + nodes + " 0 0 1 1").c_str(), "A A 60000 1 0",
+             "A D 60001 1 10 0 0 4 0 0 0 0 0 0"});
+  for (int p = 1; p <= n; ++p) {
+    const int child = p == n ? 60000 : p + 1;
+    ASSERT_TRUE(rig.add(("A P " + std::to_string(p)).c_str()));
+    ASSERT_TRUE(rig.add(("A L " + std::to_string(20000 + p) + " " + std::to_string(p) + " " +
+                         std::to_string(child) + " 1")
+                            .c_str()));
+  }
+}
+
+TEST(Wellformed_Depth, ChainAtTheBuildsDepthLimitRuns) {
+  // The engine keeps the path in a local array of INSTINCT_MAX_DEPTH nodes.
+  Rig<uint16_t> rig;
+  buildPatternChain(rig, INSTINCT_MAX_DEPTH);
+  EXPECT_EQ(rig.problems(), Problems{});
+  EXPECT_EQ(statusOf(rig.planner().runPlan()), SUCCESS);  // each pattern's one APE succeeded
+  EXPECT_EQ(rig.actions, std::vector<uint16_t>{1});
+}
+
+TEST(Wellformed_Depth, ChainDeeperThanTheLimitIsRefusedAndNeverRun) {
+  Rig<uint16_t> rig;
+  buildPatternChain(rig, INSTINCT_MAX_DEPTH + 1);
+  EXPECT_EQ(rig.problems(), Problems{"TooDeep D 60001 field 2 ref " + std::to_string(INSTINCT_MAX_DEPTH + 1)});
+  EXPECT_EQ(rig.planner().runPlan(), ERROR);
+  EXPECT_TRUE(rig.actions.empty());
+}
+
 // ------------------------------------------------------------- references
 
 TEST(Wellformed_Child, UnresolvedDriveChild) {
