@@ -384,10 +384,12 @@ TEST_F(Cli, InfoAsJsonGivesTotalsAndBytesPerElementKind) {
     const nlohmann::json& a = j["per_element"][w]["action"];
     EXPECT_EQ(t["records"].get<double>(), d["records"].get<double>() + 2 * a["records"].get<double>()) << w;
     EXPECT_EQ(t["counters"].get<double>(), d["counters"].get<double>() + 2 * a["counters"].get<double>()) << w;
-    // An action's runtime state is one bit: a plan's total rounds up to bytes.
+    // Three arrays are packed below a byte per element (CE nibbles, an
+    // action's checkForComplete bit, six monitor-flag bits): each rounds a
+    // plan's total up to whole bytes, so it is less than 3 bytes over.
     const double perElement = d["ram_plan"]["with_counters"].get<double>() + 2 * a["ram_plan"]["with_counters"].get<double>();
     EXPECT_GE(t["ram_plan"]["with_counters"].get<double>(), perElement) << w;
-    EXPECT_LT(t["ram_plan"]["with_counters"].get<double>(), perElement + 1) << w;
+    EXPECT_LT(t["ram_plan"]["with_counters"].get<double>(), perElement + 3) << w;
     EXPECT_EQ(t["image"]["flash"].get<double>(), t["records"].get<double>() + t["image_header"].get<double>()) << w;
     EXPECT_LT(t["image"]["ram_without_counters"].get<double>(), t["ram_plan"]["without_counters"].get<double>()) << w;
   }

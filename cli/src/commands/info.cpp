@@ -45,7 +45,8 @@ nlohmann::ordered_json layoutJson(const host::Footprint& f, size_t per) {
 // `--format json`: the kv figures plus the bytes one element of each kind
 // adds, for the reports (reports/SCHEMA.md). Every figure comes from
 // host::footprint, the one place that knows the layout: per kind, the
-// footprint of 1000 elements of that kind alone, divided by 1000.
+// footprint of 200 elements of that kind alone, divided by 200 (200 fits an
+// 8-bit plan, and its bit and nibble arrays come out in whole bytes).
 int infoJson(const InfoOptions& o, const host::PlanDesc& plan, uint16_t highestId, bool fits8) {
   const char* keys[] = {"actions", "patterns", "competences", "competence_elements", "pattern_elements", "drives"};
   const char* kinds[] = {"action", "action_pattern", "competence", "competence_element", "action_pattern_element", "drive"};
@@ -61,7 +62,7 @@ int infoJson(const InfoOptions& o, const host::PlanDesc& plan, uint16_t highestI
     j["layouts"][w] = layoutJson(host::footprint(plan, bits), 1);
     j["layouts"][w]["image_header"] = host::footprint(plan, bits).imageHeader;
   }
-  constexpr size_t kMany = 1000;
+  constexpr size_t kMany = 200;
   for (int bits : {8, 16})
     for (uint8_t k = 0; k < kKinds; ++k) {
       size_t n[6] = {};
