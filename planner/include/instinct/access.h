@@ -44,7 +44,7 @@ struct ProblemSink {
 template <class Id, class Mem>
 Id scanKind(const PlanView<Id, Mem>& v, Kind k, Id id) {
   const uint8_t* p = v.base[kindIndex(k)];
-  const uint8_t stride = RecordSize<Id>::of(k);
+  const uint8_t stride = RecordSize<Id>::at(k);
   const Id n = v.n(k);
   Id i = 0;
   for (; i < n; ++i, p += stride)

@@ -15,7 +15,7 @@ constexpr size_t kImageHeaderBytes = 18;
 template <class Id>
 size_t imageBytes(const Counts<Id>& c) {
   size_t n = kImageHeaderBytes;
-  for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(c.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
+  for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(c.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
   return n + (static_cast<size_t>(c[Kind::ActionPattern]) + c[Kind::Competence]) * sizeof(Id);
 }
 
@@ -39,7 +39,7 @@ size_t writeImage(Planner<Id>& p, uint8_t* out, size_t size) {
   out[at++] = static_cast<uint8_t>(p.planId());
   out[at++] = static_cast<uint8_t>(p.planId() >> 8);
   for (uint8_t k = 0; k < kKinds; ++k) {
-    const size_t n = static_cast<size_t>(c.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
+    const size_t n = static_cast<size_t>(c.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
     const uint8_t* from = p.view().base[k];
     for (size_t i = 0; i < n; ++i) out[at++] = from[i];
   }
@@ -95,7 +95,7 @@ class ImagePlanner {
       const uint8_t* at = image + kImageHeaderBytes;
       for (uint8_t k = 0; k < kKinds; ++k) {
         v.base[k] = at;
-        at += static_cast<size_t>(c.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
+        at += static_cast<size_t>(c.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
       }
       v.first = at;
       v.count = c;

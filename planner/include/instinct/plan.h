@@ -65,6 +65,13 @@ struct ActionRec {
 // element's ID; Drive, CE and APE records continue with `child`.
 template <class Id>
 struct RecordSize {
+  // By table when k is not a constant (the loader's loops).
+  static uint8_t at(Kind k) {
+    static const uint8_t kBytes[kKinds] INSTINCT_FLASH = {of(Kind::Action), of(Kind::ActionPattern),
+                                                          of(Kind::Competence), of(Kind::CompetenceElement),
+                                                          of(Kind::ActionPatternElement), of(Kind::Drive)};
+    return flashByte(kBytes + kindIndex(k));
+  }
   static constexpr uint8_t of(Kind k) {
     return k == Kind::Action                 ? sizeof(ActionRec<Id>)
            : k == Kind::ActionPattern        ? sizeof(PatternRec<Id>)
@@ -138,7 +145,7 @@ struct PlanView {
     return reinterpret_cast<const ActionRec<Id>*>(base[kindIndex(Kind::Action)] + scaled(i, sizeof(ActionRec<Id>)));
   }
   const uint8_t* record(Kind k, Id i) const {
-    return base[kindIndex(k)] + scaled(i, RecordSize<Id>::of(k));
+    return base[kindIndex(k)] + scaled(i, RecordSize<Id>::at(k));
   }
   Id idOf(Kind k, Id i) const { return readId<Id, Mem>(record(k, i)); }
   // The child handle of a Drive, CE or APE record.

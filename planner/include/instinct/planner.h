@@ -96,7 +96,7 @@ class Planner {
   }
   static size_t recordBytes(const Counts<Id>& cap) {
     size_t n = 0;
-    for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
+    for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
     return n;
   }
   static size_t firstBytes(const Counts<Id>& cap) {
@@ -133,7 +133,7 @@ class Planner {
     buf += u + Runtime<Id>::persistentBytes(cap);
     for (uint8_t k = 0; k < kKinds; ++k) {
       engine_.plan_.base[k] = buf;
-      buf += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::of(static_cast<Kind>(k));
+      buf += static_cast<size_t>(cap.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
     }
     return Refusal::None;
   }
@@ -428,7 +428,7 @@ class Planner {
   }
   // Swaps two records of kind k and their monitor flags.
   void swapElements(Kind k, Id a, Id b) {
-    swapBytes(rec(k, a), rec(k, b), RecordSize<Id>::of(k));
+    swapBytes(rec(k, a), rec(k, b), RecordSize<Id>::at(k));
 #if INSTINCT_MONITOR
     Runtime<Id>& rt = engine_.rt_;
     if (rt.flaggedElements) {
