@@ -79,7 +79,7 @@ class Engine {
 
   void sortDrives();
   template <bool kDrive>
-  __attribute__((noinline)) bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit);
+  __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit);
   Status execDrive(Id d);
   Status execAction(Id a);
   Id enterPattern(Id p);
@@ -150,7 +150,7 @@ class Engine {
   void clearCompetence(Id first, Id end) {
     for (Id i = first; i < end; ++i) setCEState(i, CEState::NotTested);
   }
-  bool releases(Id ce);
+  __attribute__((noinline)) bool releases(Id ce);  // the CE releaser, out of line: called from several places
 };
 
 // ---------------------------------------------------------------------------
