@@ -863,6 +863,10 @@ INSTINCT_CORE_PROPERTY(ApReflex, apReflex, 6000)
 INSTINCT_CORE_PROPERTY(CompetenceAndOrGroups, competenceGroups, 6000)
 INSTINCT_CORE_PROPERTY(Retries, retries, 6000)
 INSTINCT_CORE_PROPERTY(Latching, latching, 6000)
+// The same rules on the one plan shape where a drive is interrupted and
+// resumed with latched releasers (flexible-latch hysteresis).
+TEST(CoreProperty8, LatchingUnderInterruption) { runCoreProperty(8, latching, 2000, genInterruptionCase); }
+TEST(CoreProperty16, LatchingUnderInterruption) { runCoreProperty(16, latching, 2000, genInterruptionCase); }
 INSTINCT_CORE_PROPERTY(RampingAndFrequency, rampingAndFrequency, 6000)
 INSTINCT_CORE_PROPERTY(OneActionPerCycle, actionCalls, 6000)
 INSTINCT_CORE_PROPERTY(DriveSelection, driveSelection, 6000)

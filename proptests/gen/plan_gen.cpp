@@ -207,6 +207,48 @@ rc::Gen<PlanSpec> genPlan(int bits) {
   });
 }
 
+rc::Gen<PlanSpec> genInterruptionPlan(int bits) {
+  return rc::gen::exec([bits] {
+    PlanSpec p;
+    p.bits = bits;
+    p.senses = {1, 2, 3};
+    p.actionIds = {1, 2};
+    p.actions = {ActionSpec{0, 0}, ActionSpec{1, 0}};
+    // GT or LT around a small threshold, latched bands of 0..4 with the
+    // flexible one drawn apart from the plain one.
+    auto band = [](uint32_t sense) {
+      ReleaserSpec r;
+      r.sense = sense;
+      r.comparator = *chooseIndex({1, 1}) == 0 ? 2u : 3u;
+      r.value = *s(-2, 2);
+      r.hysteresis = *s(0, 4);
+      r.flexHysteresis = *s(0, 4);
+      return r;
+    };
+    NodeSpec c;
+    c.competence = true;
+    c.level = 1;
+    CESpec ce;
+    ce.child = ChildRef{false, 1};  // action 2
+    ce.priority = 1;
+    ce.releaser = band(2);          // sense 3
+    c.ces = {ce};
+    p.nodes = {c};
+    DriveSpec high;  // sense 1 == 1 interrupts
+    high.child = ChildRef{false, 0};  // action 1
+    high.priority = 3;
+    high.releaser.sense = 0;
+    high.releaser.comparator = 0;
+    high.releaser.value = 1;
+    DriveSpec low;
+    low.child = ChildRef{true, 0};  // the competence
+    low.priority = 2;
+    low.releaser = band(1);  // sense 2
+    p.drives = {high, low};
+    return p;
+  });
+}
+
 uint32_t PlanSpec::resolve(const ChildRef& c, int level) const {
   const uint32_t nA = static_cast<uint32_t>(actions.size());
   std::vector<uint32_t> lower, near;

@@ -118,6 +118,12 @@ size_t elementCount(const PlanSpec& p);
 // Random well-formed plans with `bits`-bit IDs (8 or 16). Their size grows
 // with RapidCheck's size parameter.
 rc::Gen<PlanSpec> genPlan(int bits);
+// One shape, random bands: drive 3 (sense 1 == 1) -> action 1 interrupts
+// drive 2 (GT/LT on sense 2) -> competence -> CE (GT/LT on sense 3) ->
+// action 2, so CE and drive releasers are often checked latched under an
+// INTERRUPTED drive, where the flexible-latch hysteresis decides. The random
+// plans reach that in well under 1% of cases.
+rc::Gen<PlanSpec> genInterruptionPlan(int bits);
 
 void showValue(const PlanSpec& p, std::ostream& os);
 

@@ -151,6 +151,60 @@ rc::Gen<Generated> genCase(int bits) {
   });
 }
 
+// For genInterruptionPlan: every cycle sets each sense to one of the plan's
+// values for it (sense 1 toggles the interrupting drive) and the actions'
+// results, action 2 mostly IN_PROGRESS so the interrupted drive stays RUNNING.
+rc::Gen<ScenarioSpec> genInterruptionScenario() {
+  auto sense = [](uint32_t which) {
+    return rc::gen::exec([which] {
+      Step st;
+      st.type = Step::Sense;
+      st.planA = st.planB = true;
+      st.pickA = which;  // the plan's senses, sorted: IDs 1, 2, 3
+      st.pickB = static_cast<uint32_t>(*uniform(0, 63));
+      return st;
+    });
+  };
+  auto action = [](uint32_t which, std::vector<uint32_t> weights) {
+    return rc::gen::exec([which, weights] {
+      static const int32_t kResult[] = {2, 1, 0};  // P S F
+      Step st;
+      st.type = Step::Action;
+      st.planA = true;
+      st.pickA = which;  // actionIDs 1, 2
+      st.b = kResult[*chooseIndex(weights)];
+      return st;
+    });
+  };
+  const rc::Gen<Step> step = rc::gen::exec([sense, action] {
+    switch (*chooseIndex({4, 1, 1, 1, 2, 1})) {
+      case 0: {
+        Step st;
+        st.type = Step::Cycle;
+        st.a = 1;
+        return st;
+      }
+      case 1: return *sense(0);
+      case 2: return *sense(1);
+      case 3: return *sense(2);
+      case 4: return *action(1, {6, 2, 1});
+      default: return *action(0, {1, 1, 1});
+    }
+  });
+  return rc::gen::map(rc::gen::scale(2.0, rc::gen::container<std::vector<Step>>(step)), [](std::vector<Step> steps) {
+    ScenarioSpec s;
+    s.steps = std::move(steps);
+    return s;
+  });
+}
+
+rc::Gen<Generated> genInterruptionCase(int bits) {
+  return rc::gen::map(rc::gen::tuple(genInterruptionPlan(bits), genInterruptionScenario()),
+                      [](std::tuple<PlanSpec, ScenarioSpec> t) {
+                        return Generated{std::move(std::get<0>(t)), std::move(std::get<1>(t))};
+                      });
+}
+
 void showValue(const Generated& g, std::ostream& os) {
   os << "\n--- plan ---\n" << planText(g.plan) << "--- scenario ---\n" << scenarioText(g.plan, g.scenario);
 }

@@ -48,6 +48,8 @@ struct Generated {
   ScenarioSpec scenario;
 };
 rc::Gen<Generated> genCase(int bits);
+// genInterruptionPlan with a random scenario.
+rc::Gen<Generated> genInterruptionCase(int bits);
 void showValue(const Generated& g, std::ostream& os);
 
 }  // namespace instinct::prop

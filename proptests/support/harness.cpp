@@ -2,11 +2,11 @@
 
 namespace instinct::prop {
 
-void runCoreProperty(int bits, Checker check, int defaultCases) {
+void runCoreProperty(int bits, Checker check, int defaultCases, rc::Gen<Generated> (*gen)(int)) {
   checkProperty(
-      [bits, check] {
+      [bits, check, gen] {
         beginCase();
-        const Generated g = *genCase(bits);
+        const Generated g = *gen(bits);
         const PlanSpec& plan = g.plan;
         const ScenarioSpec& scenario = g.scenario;
         Case kase(plan, scenario);

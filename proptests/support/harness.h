@@ -19,7 +19,7 @@ struct Observed {
 using Checker = void (*)(const Observed&);
 
 // Runs `check` on defaultCases generated cases with `bits`-bit IDs.
-void runCoreProperty(int bits, Checker check, int defaultCases);
+void runCoreProperty(int bits, Checker check, int defaultCases, rc::Gen<Generated> (*gen)(int) = genCase);
 
 // Small helpers over one observed cycle.
 const host::ElementState& st(const host::PlanState& s, uint32_t id);
