@@ -75,7 +75,8 @@ class Engine {
 
   // "No element": element counts stay below the largest ID.
   static constexpr Id kNone = kMax;
-  using PathDepth = typename DepthOf<(INSTINCT_MAX_DEPTH > 255)>::type;
+  // Counts nodes on a path: a byte unless the limit needs more.
+  using PathDepth = typename Pick<(INSTINCT_MAX_DEPTH > 255), uint16_t, uint8_t>::type;
 
   void sortDrives();
   template <bool kDrive>
@@ -127,16 +128,6 @@ class Engine {
     monitor_->onEvent(monitor_->context, ev);
   }
 #endif
-
-  // A drive's hysteresis is signed 16-bit, a CE's an unsigned ID.
-  template <bool kDrive, class = void>
-  struct HysteresisOf {
-    using type = int16_t;
-  };
-  template <class V>
-  struct HysteresisOf<false, V> {
-    using type = Id;
-  };
 
   CEState ceState(Id ce) const { return rt_.ceState(ce); }
   // Constant shifts only: a variable shift is a loop on AVR.
@@ -290,7 +281,7 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint
   constexpr uint8_t kHysteresisBytes = kDrive ? 2 : sizeof(Id);
   const uint8_t* hf = rel + sizeof(Id) + 3;
   if (driveStatus_ == DriveStatus::Interrupted) hf += kHysteresisBytes;  // flexible latch
-  using H = typename HysteresisOf<kDrive>::type;
+  using H = typename Pick<kDrive, int16_t, Id>::type;  // a drive's is signed 16-bit, a CE's an unsigned ID
   const H h = kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
   const bool latched = latchByte & latchBit;
   const int16_t t = static_cast<int16_t>(Mem::u16(rel + sizeof(Id) + 1));

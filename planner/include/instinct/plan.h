@@ -94,15 +94,7 @@ static_assert(sizeof(ActionRec<uint8_t>) == 4, "action record");
 // Counts over several kinds (nodes, handles, global element numbers): 16 bits
 // hold 6 x 255 elements, 16-bit IDs need 32. Keeps AVR code 16-bit.
 template <class Id>
-struct WideOf {
-  using type = uint32_t;
-};
-template <>
-struct WideOf<uint8_t> {
-  using type = uint16_t;
-};
-template <class Id>
-using Wide = typename WideOf<Id>::type;
+using Wide = typename Pick<sizeof(Id) == 1, uint16_t, uint32_t>::type;
 
 // Reads an ID-wide little-endian value.
 template <class Id, class Mem>

@@ -50,14 +50,14 @@ constexpr uint8_t kAllEvents = 0x3F;
 // SPEC §3 comparator codes; codes 6..255 load and take the bad-comparator path.
 constexpr uint8_t CMP_EQ = 0, CMP_NE = 1, CMP_GT = 2, CMP_LT = 3, CMP_TR = 4, CMP_FL = 5;
 
-// The type that counts nodes on a path: a byte unless the limit needs more.
-template <bool kWide>
-struct DepthOf {
-  using type = uint8_t;
+// A if c, else B: the core's one type switch (no <type_traits> on AVR).
+template <bool c, class A, class B>
+struct Pick {
+  using type = A;
 };
-template <>
-struct DepthOf<true> {
-  using type = uint16_t;
+template <class A, class B>
+struct Pick<false, A, B> {
+  using type = B;
 };
 
 enum class DriveStatus : uint8_t { NotRunning = 0, Running = 1, Interrupted = 2 };
