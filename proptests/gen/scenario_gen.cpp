@@ -134,10 +134,12 @@ std::string scenarioText(const PlanSpec& plan, const ScenarioSpec& s) {
   return out.str();
 }
 
-rc::Gen<ScenarioSpec> genScenario(int bits) {
-  const uint32_t max = bits == 8 ? 0xFFu : 0xFFFFu;
-  // Up to twice the size in steps: about 50 cycles at the full size of 100.
-  return rc::gen::map(rc::gen::scale(2.0, rc::gen::container<std::vector<Step>>(stepGen(max))),
+namespace {
+
+// A scenario of up to twice the size in steps: about 50 cycles at the full
+// size of 100.
+rc::Gen<ScenarioSpec> scenarioOf(rc::Gen<Step> step) {
+  return rc::gen::map(rc::gen::scale(2.0, rc::gen::container<std::vector<Step>>(std::move(step))),
                       [](std::vector<Step> steps) {
                         ScenarioSpec s;
                         s.steps = std::move(steps);
@@ -145,11 +147,18 @@ rc::Gen<ScenarioSpec> genScenario(int bits) {
                       });
 }
 
-rc::Gen<Generated> genCase(int bits) {
-  return rc::gen::map(rc::gen::tuple(genPlan(bits), genScenario(bits)), [](std::tuple<PlanSpec, ScenarioSpec> t) {
+// A plan and a scenario, shrunk together.
+rc::Gen<Generated> caseOf(rc::Gen<PlanSpec> plan, rc::Gen<ScenarioSpec> scenario) {
+  return rc::gen::map(rc::gen::tuple(std::move(plan), std::move(scenario)), [](std::tuple<PlanSpec, ScenarioSpec> t) {
     return Generated{std::move(std::get<0>(t)), std::move(std::get<1>(t))};
   });
 }
+
+}  // namespace
+
+rc::Gen<ScenarioSpec> genScenario(int bits) { return scenarioOf(stepGen(bits == 8 ? 0xFFu : 0xFFFFu)); }
+
+rc::Gen<Generated> genCase(int bits) { return caseOf(genPlan(bits), genScenario(bits)); }
 
 // For genInterruptionPlan: every cycle sets each sense to one of the plan's
 // values for it (sense 1 toggles the interrupting drive) and the actions'
@@ -191,19 +200,10 @@ rc::Gen<ScenarioSpec> genInterruptionScenario() {
       default: return *action(0, {1, 1, 1});
     }
   });
-  return rc::gen::map(rc::gen::scale(2.0, rc::gen::container<std::vector<Step>>(step)), [](std::vector<Step> steps) {
-    ScenarioSpec s;
-    s.steps = std::move(steps);
-    return s;
-  });
+  return scenarioOf(step);
 }
 
-rc::Gen<Generated> genInterruptionCase(int bits) {
-  return rc::gen::map(rc::gen::tuple(genInterruptionPlan(bits), genInterruptionScenario()),
-                      [](std::tuple<PlanSpec, ScenarioSpec> t) {
-                        return Generated{std::move(std::get<0>(t)), std::move(std::get<1>(t))};
-                      });
-}
+rc::Gen<Generated> genInterruptionCase(int bits) { return caseOf(genInterruptionPlan(bits), genInterruptionScenario()); }
 
 void showValue(const Generated& g, std::ostream& os) {
   os << "\n--- plan ---\n" << planText(g.plan) << "--- scenario ---\n" << scenarioText(g.plan, g.scenario);
