@@ -147,7 +147,11 @@ struct Runtime {
   }
 
   // --- access --------------------------------------------------------------
-  uint8_t ceNibble(Id ce) const { return static_cast<uint8_t>((ceFlags[ce >> 1] >> ((ce & 1) * 4)) & 0x0F); }
+  // Constant shifts, as in Engine::setCEState: a variable shift is a loop on AVR.
+  uint8_t ceNibble(Id ce) const {
+    const uint8_t f = ceFlags[ce >> 1];
+    return static_cast<uint8_t>((ce & 1) ? f >> 4 : f & 0x0F);
+  }
   CEState ceState(Id ce) const { return static_cast<CEState>(ceNibble(ce) & rtbits::kCEState); }
   bool ceLatched(Id ce) const { return ceNibble(ce) & rtbits::kCELatched; }
   DriveStatus driveStatus(Id d) const { return static_cast<DriveStatus>(drives[d].flags & rtbits::kDriveStatus); }
