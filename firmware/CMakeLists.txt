@@ -20,7 +20,10 @@ set(INSTINCT_AVR_PREFIX "${fw_avr_bin}/avr-")
 set(INSTINCT_FW_MCUS "atmega2560;atmega328p" CACHE STRING "AVR parts the firmware is built for")
 set(INSTINCT_FW_DEFINES_atmega2560 "" CACHE STRING
     "Core switches for the ATmega2560 build (e.g. INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0)")
-set(INSTINCT_FW_DEFINES_atmega328p "" CACHE STRING
+# The 328P's 2 KB hold the R5 plan with its counters, but with little left for
+# a sketch (222 B untouched); a small part is built without them by default,
+# as the 2016 planner could not be. Monitor events and flags stay.
+set(INSTINCT_FW_DEFINES_atmega328p "INSTINCT_COUNTERS=0" CACHE STRING
     "Core switches for the ATmega328P build (e.g. INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0)")
 # The core alone was 13,971 bytes of text when the firmware was added (the
 # 2016 planner: 6.0 KB plus 3.9 KB of avr-libc printf/scanf/malloc): over the

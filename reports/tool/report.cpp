@@ -417,7 +417,10 @@ void computeTargets(Context& c) {
       const double flash = at(&b, "firmware.text") + at(&b, "firmware.data") - at(&b, "firmware.image_area_bytes") +
                            (std::string(engine) == "image" ? at(&b, "plan_image_bytes") : 0);
       t.number = untouched;
-      t.value = fmtNum(untouched) + " bytes untouched, flash " + fmtNum(100 * flash / 32768, 0) + "%";
+      const json* fw = b.contains("firmware") ? &b["firmware"] : nullptr;
+      const bool counters = !fw || !fw->contains("counters") || (*fw)["counters"].get<bool>();
+      t.value = fmtNum(untouched) + " bytes untouched, flash " + fmtNum(100 * flash / 32768, 0) + "%" +
+                (counters ? "" : " (counters compiled out on this part)");
       t.met = untouched >= 512 && flash <= 0.75 * 32768 ? 1 : 0;
     }
     c.targets.push_back(t);

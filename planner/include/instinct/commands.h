@@ -82,60 +82,63 @@ inline char letterOfKind(Kind k) {
   return static_cast<char>(flashByte(kLetters + kindIndex(k)));
 }
 
+namespace detail {
+
+// What ends the text of a line at p (< limit): NUL, CR, LF or a `//` comment.
+__attribute__((always_inline)) inline bool endsText(const char* p, const char* limit) {
+  const char c = *p;
+  return c == '\0' || c == '\r' || c == '\n' || (c == '/' && p + 1 < limit && p[1] == '/');
+}
+__attribute__((always_inline)) inline bool endsWord(const char* p, const char* limit) { return *p == ' ' || *p == '\t' || endsText(p, limit); }
+__attribute__((always_inline)) inline const char* skipBlanks(const char* p, const char* limit) {
+  while (p < limit && (*p == ' ' || *p == '\t')) ++p;
+  return p;
+}
+__attribute__((always_inline)) inline const char* wordEnd(const char* p, const char* limit) {
+  while (p < limit && !endsWord(p, limit)) ++p;
+  return p;
+}
+
+}  // namespace detail
+
 // Splits and range-checks one line for ID type Id. Comments (`//`), a CR LF
 // ending, a `PLAN ` prefix and names lines (PELEM, RACTION, RSENSE) are
-// handled here; a refusal names the field and its column. Written for speed:
-// a robot parses every line of its plan at boot.
+// handled here; a refusal names the field and its column. Written for speed,
+// as a robot parses every line of its plan at boot: one pass, and a field's
+// characters are looked at once, as digits, until one is not a digit. Out of
+// line, so that its few live values stay in registers.
 template <class Id>
-CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
+__attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
+  using detail::skipBlanks;
+  using detail::wordEnd;
   pc.group = 0;
   pc.letter = 0;
   pc.n = 0;
-  // One pass splits the line into words, up to where the text ends (the end,
-  // NUL, CR, LF or `//`). Most characters cost two comparisons.
-  constexpr uint8_t kMaxWords = 16;  // PLAN, two letters, 12 fields, one too many
-  uint16_t at[kMaxWords];
-  uint8_t length[kMaxWords];
-  uint8_t words = 0;
   const char* const limit = s + len;
-  const char* p = s;
-  for (;;) {
-    while (p < limit && (*p == ' ' || *p == '\t')) ++p;
-    if (p >= limit || *p == '\0' || *p == '\r' || *p == '\n' || (*p == '/' && p + 1 < limit && p[1] == '/')) break;
-    const char* const word = p;
-    for (; p < limit; ++p) {
-      const char c = *p;
-      if (c <= ' ') {
-        if (c == ' ' || c == '\t' || c == '\0' || c == '\r' || c == '\n') break;
-      } else if (c == '/' && p + 1 < limit && p[1] == '/') {
-        break;
-      }
-    }
-    if (words == kMaxWords) break;
-    at[words] = static_cast<uint16_t>(word - s);
-    length[words] = static_cast<uint8_t>(p - word > 255 ? 255 : p - word);
-    ++words;
-  }
-  const uint16_t endColumn = static_cast<uint16_t>(p - s + 1);
+  const char* p = skipBlanks(s, limit);
+  if (p == limit || detail::endsText(p, limit)) return CommandResult();
+  const char* end = wordEnd(p, limit);
   static const char kPlan[] INSTINCT_FLASH = "PLAN";
-  static const char kElem[] INSTINCT_FLASH = "PELEM";
-  static const char kAction[] INSTINCT_FLASH = "RACTION";
-  static const char kSense[] INSTINCT_FLASH = "RSENSE";
-  uint8_t w = 0;
-  if (words && length[0] == 4 && detail::wordIs(s + at[0], 4, kPlan)) w = 1;
-  if (w == words) return CommandResult();
-  const char* t = s + at[w];
-  pc.commandColumn = static_cast<uint16_t>(at[w] + 1);
+  if (end - p == 4 && detail::wordIs(p, 4, kPlan)) {
+    p = skipBlanks(end, limit);
+    if (p == limit || detail::endsText(p, limit)) return CommandResult();
+    end = wordEnd(p, limit);
+  }
+  pc.commandColumn = static_cast<uint16_t>(p - s + 1);
   const CommandResult unknown{Refusal::UnknownCommand, 0, pc.commandColumn};
-  if (length[w] != 1) {
-    const uint8_t n = length[w];
-    if (detail::wordIs(t, n, kElem) || detail::wordIs(t, n, kAction) || detail::wordIs(t, n, kSense))
+  if (end - p != 1) {
+    static const char kElem[] INSTINCT_FLASH = "PELEM";
+    static const char kAction[] INSTINCT_FLASH = "RACTION";
+    static const char kSense[] INSTINCT_FLASH = "RSENSE";
+    const size_t n = static_cast<size_t>(end - p);
+    if (detail::wordIs(p, n, kElem) || detail::wordIs(p, n, kAction) || detail::wordIs(p, n, kSense))
       return CommandResult();
     return unknown;
   }
-  const char group = *t;
-  if (++w == words || length[w] != 1) return unknown;
-  const char letter = s[at[w]];
+  const char group = *p;
+  p = skipBlanks(end, limit);
+  if (p == limit || detail::endsText(p, limit) || wordEnd(p, limit) != p + 1) return unknown;
+  const char letter = *p++;
   const char* spec;
   Kind kind = Kind::Action;
   if (group == 'A')
@@ -145,43 +148,42 @@ CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
   if (!spec) return unknown;
   for (uint8_t f = 0;; ++f) {
     const char type = static_cast<char>(flashByte(spec + f));
-    ++w;
-    const uint16_t col = w < words ? static_cast<uint16_t>(at[w] + 1) : endColumn;
+    p = skipBlanks(p, limit);
+    const bool more = p < limit && !detail::endsText(p, limit);
+    const uint16_t col = static_cast<uint16_t>(p - s + 1);
+    const uint8_t field = static_cast<uint8_t>(f + 1);
     if (!type) {
-      if (w < words) return CommandResult{Refusal::ExtraField, static_cast<uint8_t>(f + 1), col};
+      if (more) return CommandResult{Refusal::ExtraField, field, col};
       break;
     }
-    if (w >= words) return CommandResult{Refusal::MissingField, static_cast<uint8_t>(f + 1), col};
-    t = s + at[w];
-    const uint8_t n = length[w];
-    const bool negative = *t == '-';
-    uint8_t i = negative;
-    Refusal bad = i == n ? Refusal::NotANumber : Refusal::None;
+    if (!more) return CommandResult{Refusal::MissingField, field, col};
+    const bool negative = *p == '-';
+    p += negative;
+    const char* const digits = p;
     uint16_t v = 0;
     bool big = false;  // beyond 65535
-    for (; i < n; ++i) {
-      const uint8_t d = static_cast<uint8_t>(t[i] - '0');
+    for (; p < limit; ++p) {
+      const uint8_t d = static_cast<uint8_t>(*p - '0');
       if (d > 9) {
-        bad = Refusal::NotANumber;
+        if (!detail::endsWord(p, limit)) return CommandResult{Refusal::NotANumber, field, col};
         break;
       }
-      if (v > 6553 || (v == 6553 && d > 5))
+      if (v >= 6553 && (v > 6553 || d > 5))
         big = true;
       else
         v = static_cast<uint16_t>(v * 10 + d);
     }
-    if (bad == Refusal::None) {
-      const uint16_t max = type == 'b'   ? 1
-                           : type == 'c' ? 255
-                           : type == 'u' ? 65535
-                           : type == 's' ? (negative ? 32768 : 32767)
-                                         : IdTraits<Id>::kMax;
-      if (big || v > max || (negative && v && type != 's') || (type == 'i' && v == 0)) bad = Refusal::OutOfRange;
-    }
-    if (bad != Refusal::None) return CommandResult{bad, static_cast<uint8_t>(f + 1), col};
+    if (p == digits) return CommandResult{Refusal::NotANumber, field, col};
+    const uint16_t max = type == 'b'   ? 1
+                         : type == 'c' ? 255
+                         : type == 'u' ? 65535
+                         : type == 's' ? (negative ? 32768 : 32767)
+                                       : IdTraits<Id>::kMax;
+    if (big || v > max || (negative && v && type != 's') || (type == 'i' && v == 0))
+      return CommandResult{Refusal::OutOfRange, field, col};
     pc.v[f] = negative ? static_cast<uint16_t>(-v) : v;
     pc.col[f] = col;
-    pc.n = static_cast<uint8_t>(f + 1);
+    pc.n = field;
   }
   pc.group = group;
   pc.letter = letter;
@@ -218,64 +220,26 @@ struct LineBuffer {
 
 }  // namespace detail
 
-// Carries out a parsed command on a target (Planner or ImagePlanner).
+namespace detail {
+
+inline CommandResult refusal(const ParsedCommand& pc, Refusal r, uint8_t field) {
+  return CommandResult{r, field, field ? pc.col[field - 1] : pc.commandColumn};
+}
+
+// D, S and I: the commands that reply. Out of line, so that the reply buffer
+// is not in the frame of the commands a plan upload is made of.
 template <class Target>
-CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* out) {
+__attribute__((noinline)) CommandResult replyCommand(Target& t, const ParsedCommand& pc, const Output* out) {
   using Id = typename Target::IdType;
-  CommandResult res;
-  auto refuse = [&](Refusal r, uint8_t field) {
-    res.refusal = r;
-    res.field = field;
-    res.column = field ? pc.col[field - 1] : pc.commandColumn;
-    return res;
-  };
-  detail::LineBuffer line;
+  LineBuffer line;
   Kind kind = Kind::Action;
   Id index = 0;
   switch (pc.group) {
-    case 0: return res;
-    case 'R':
-      if (t.readOnly()) return refuse(Refusal::ReadOnly, 0);
-      if (pc.letter == 'C') {
-        t.clear();
-        return res;
-      } else {
-        // R I lists AP APE C CE D A.
-        static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
-        Counts<Id> cap;
-        for (uint8_t i = 0; i < kKinds; ++i) cap.n[flashByte(kOrder + i)] = static_cast<Id>(pc.v[i]);
-        const Refusal r = t.reserve(cap);
-        return r == Refusal::None ? res : refuse(r, 0);
-      }
-    case 'A': {
-      if (t.readOnly()) return refuse(Refusal::ReadOnly, 0);
-      ElementFields e;
-      e.kind = Kind::Action;
-      kindOfLetter(pc.letter, e.kind);
-      e.n = pc.n;
-      for (uint8_t i = 0; i < pc.n; ++i) e.f[i] = pc.v[i];
-      const Refusal r = t.add(e);
-      return r == Refusal::None ? res : refuse(r, r == Refusal::DuplicateId ? 1 : 0);
-    }
-    case 'M': {
-      uint8_t flags = 0;
-      const uint8_t first = pc.letter == 'N' ? 1 : 0;
-      for (uint8_t i = 0; i < kEvents; ++i)
-        if (pc.v[first + i]) flags = static_cast<uint8_t>(flags | (1u << i));
-      if (pc.letter == 'N' && !t.find(static_cast<Id>(pc.v[0]), kind, index)) return refuse(Refusal::NotFound, 1);
-#if INSTINCT_MONITOR
-      if (pc.letter == 'N')
-        t.setMonitorFlags(kind, index, flags);
-      else
-        t.setGlobalMonitorFlags(flags);
-#endif
-      return res;
-    }
     case 'D':
       if (pc.letter == 'H') {
         line.number(t.highestId());
       } else {
-        if (!t.find(static_cast<Id>(pc.v[0]), kind, index)) return refuse(Refusal::NotFound, 1);
+        if (!t.find(static_cast<Id>(pc.v[0]), kind, index)) return refusal(pc, Refusal::NotFound, 1);
         if (pc.letter == 'N') {
           ElementFields e;
           t.describe(kind, index, e);
@@ -294,8 +258,7 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
 #endif
         }
       }
-      line.send(out);
-      return res;
+      break;
     case 'S':
       if (pc.letter == 'C') {
         static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
@@ -303,16 +266,65 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
       } else {
         line.number(static_cast<int32_t>(t.bytesUsed()));
       }
-      line.send(out);
-      return res;
+      break;
     default:  // 'I'
       if (pc.letter == 'S') {
         t.setPlanId(pc.v[0]);
-      } else {
-        line.number(t.planId());
-        line.send(out);
+        return CommandResult();
       }
-      return res;
+      line.number(t.planId());
+      break;
+  }
+  line.send(out);
+  return CommandResult();
+}
+
+}  // namespace detail
+
+// Carries out a parsed command on a target (Planner or ImagePlanner).
+template <class Target>
+CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* out) {
+  using Id = typename Target::IdType;
+  switch (pc.group) {
+    case 0: return CommandResult();
+    case 'A': {
+      if (t.readOnly()) return detail::refusal(pc, Refusal::ReadOnly, 0);
+      Kind kind = Kind::Action;
+      kindOfLetter(pc.letter, kind);
+      const Refusal r = t.addFields(kind, pc.v, pc.n);
+      return r == Refusal::None ? CommandResult() : detail::refusal(pc, r, r == Refusal::DuplicateId ? 1 : 0);
+    }
+    case 'R':
+      if (t.readOnly()) return detail::refusal(pc, Refusal::ReadOnly, 0);
+      if (pc.letter == 'C') {
+        t.clear();
+        return CommandResult();
+      } else {
+        // R I lists AP APE C CE D A.
+        static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
+        Counts<Id> cap;
+        for (uint8_t i = 0; i < kKinds; ++i) cap.n[flashByte(kOrder + i)] = static_cast<Id>(pc.v[i]);
+        const Refusal r = t.reserve(cap);
+        return r == Refusal::None ? CommandResult() : detail::refusal(pc, r, 0);
+      }
+    case 'M': {
+      Kind kind = Kind::Action;
+      Id index = 0;
+      uint8_t flags = 0;
+      const uint8_t first = pc.letter == 'N' ? 1 : 0;
+      for (uint8_t i = 0; i < kEvents; ++i)
+        if (pc.v[first + i]) flags = static_cast<uint8_t>(flags | (1u << i));
+      if (pc.letter == 'N' && !t.find(static_cast<Id>(pc.v[0]), kind, index))
+        return detail::refusal(pc, Refusal::NotFound, 1);
+#if INSTINCT_MONITOR
+      if (pc.letter == 'N')
+        t.setMonitorFlags(kind, index, flags);
+      else
+        t.setGlobalMonitorFlags(flags);
+#endif
+      return CommandResult();
+    }
+    default: return detail::replyCommand(t, pc, out);
   }
 }
 

@@ -131,6 +131,7 @@ class ImagePlanner {
   Refusal reserve(const Counts<Id>&) { return Refusal::ReadOnly; }
   void clear() {}
   Refusal add(const ElementFields&) { return Refusal::ReadOnly; }
+  Refusal addFields(Kind, const uint16_t*, uint8_t) { return Refusal::ReadOnly; }
   bool find(Id id, Kind& k, Id& i) const { return findElement(engine_.plan_, id, k, i); }
   void describe(Kind k, Id i, ElementFields& out) const { describeElement(engine_.plan_, k, i, true, nullptr, out); }
   Id highestId() const { return highestElementId(engine_.plan_); }

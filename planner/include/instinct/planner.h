@@ -157,39 +157,41 @@ class Planner {
   // A D/C/A/P/E/L: add one element (fields in command order, already range
   // checked by parseCommand). Refused, the plan unchanged, when
   // the ID is taken or no room is left for that kind.
-  Refusal add(const ElementFields& e) {
-    const uint8_t k = kindIndex(e.kind);
+  Refusal add(const ElementFields& e) { return addFields(e.kind, e.f, e.n); }
+  // add() from the fields of a parsed command: f[0..n) in command order.
+  Refusal addFields(Kind kind, const uint16_t* f, uint8_t n) {
+    const uint8_t k = kindIndex(kind);
     if (engine_.plan_.count.n[k] >= cap_.n[k]) return Refusal::NoRoom;
     Kind ok = Kind::Action;
     Id oi = 0;
-    if (IdsInUse<Id>::kKept ? ids_.has(static_cast<Id>(e.f[0])) : find(static_cast<Id>(e.f[0]), ok, oi))
+    if (IdsInUse<Id>::kKept ? ids_.has(static_cast<Id>(f[0])) : find(static_cast<Id>(f[0]), ok, oi))
       return Refusal::DuplicateId;
-    ids_.add(static_cast<Id>(e.f[0]));
+    ids_.add(static_cast<Id>(f[0]));
     if (linked_) unlink();
     const Id index = engine_.plan_.count.n[k];
-    uint8_t* p = rec(e.kind, index);
-    const char* spec = fieldSpec(e.kind);
-    for (uint8_t i = 0; i < e.n; ++i) {
+    uint8_t* p = rec(kind, index);
+    const char* spec = fieldSpec(kind);
+    for (uint8_t i = 0; i < n; ++i) {
       const char t = static_cast<char>(flashByte(spec + i));
       if (t == 'p') {
-        writeId<Id>(parentSlot(e.kind, index), e.f[i]);
+        writeId<Id>(parentSlot(kind, index), f[i]);
         continue;
       }
-      p[0] = static_cast<uint8_t>(e.f[i]);
-      if (fieldWidth<Id>(t) == 2) p[1] = static_cast<uint8_t>(e.f[i] >> 8);
+      p[0] = static_cast<uint8_t>(f[i]);
+      if (fieldWidth<Id>(t) == 2) p[1] = static_cast<uint8_t>(f[i] >> 8);
       p += fieldWidth<Id>(t);
     }
 #if INSTINCT_MONITOR
     engine_.rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(engine_.rt_.base[k] + index), 0);
 #endif
 #if INSTINCT_COUNTERS
-    engine_.rt_.counter(e.kind, index) = ElementCounters{0, 0};  // D C before the first check
+    engine_.rt_.counter(kind, index) = ElementCounters{0, 0};  // D C before the first check
 #endif
     ++engine_.plan_.count.n[k];
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind) {
-      cfg_.idKind[e.f[0]] = static_cast<uint8_t>(k + 1);
-      cfg_.idIndex[e.f[0]] = index;
+      cfg_.idKind[f[0]] = static_cast<uint8_t>(k + 1);
+      cfg_.idIndex[f[0]] = index;
     }
 #endif
     changed_ = true;
