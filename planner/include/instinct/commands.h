@@ -18,6 +18,7 @@ struct Output {
 struct ParsedCommand {
   char group = 0;
   char letter = 0;
+  Kind kind = Kind::Action;  // what an `A` command adds
   uint8_t n = 0;
   // Only the first n are set: not cleared, as a robot parses every line of
   // its plan at boot (clearing cost 260 cycles a line on AVR).
@@ -118,8 +119,7 @@ __attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, 
   const char* p = skipBlanks(s, limit);
   if (p == limit || detail::endsText(p, limit)) return CommandResult();
   const char* end = wordEnd(p, limit);
-  static const char kPlan[] INSTINCT_FLASH = "PLAN";
-  if (end - p == 4 && detail::wordIs(p, 4, kPlan)) {
+  if (end - p == 4 && p[0] == 'P' && p[1] == 'L' && p[2] == 'A' && p[3] == 'N') {
     p = skipBlanks(end, limit);
     if (p == limit || detail::endsText(p, limit)) return CommandResult();
     end = wordEnd(p, limit);
@@ -187,6 +187,7 @@ __attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, 
   }
   pc.group = group;
   pc.letter = letter;
+  pc.kind = kind;
   return CommandResult();
 }
 
@@ -289,9 +290,7 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
     case 0: return CommandResult();
     case 'A': {
       if (t.readOnly()) return detail::refusal(pc, Refusal::ReadOnly, 0);
-      Kind kind = Kind::Action;
-      kindOfLetter(pc.letter, kind);
-      const Refusal r = t.addFields(kind, pc.v, pc.n);
+      const Refusal r = t.addFields(pc.kind, pc.v, pc.n);
       return r == Refusal::None ? CommandResult() : detail::refusal(pc, r, r == Refusal::DuplicateId ? 1 : 0);
     }
     case 'R':

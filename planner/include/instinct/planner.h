@@ -57,21 +57,51 @@ struct PlannerConfig {
 
 // The IDs in use, for the duplicate check of every `A` command: a bitmap
 // with 8-bit IDs (32 bytes); with 16-bit IDs the plan is searched instead.
+// The bitmap also ranks an ID among the IDs in use, for the check's lookups.
 template <class Id>
 struct IdsInUse {
   static constexpr bool kKept = false;
+  static constexpr uint8_t kPrefixBytes = 1;
   bool has(Id) const { return false; }
   void add(Id) {}
   void clear() {}
+  void prefixes(uint8_t*) const {}
+  uint8_t rank(Id, const uint8_t*) const { return 0; }
 };
 template <>
 struct IdsInUse<uint8_t> {
   static constexpr bool kKept = true;
+  static constexpr uint8_t kPrefixBytes = 32;
   uint8_t bits[32] = {};
-  bool has(uint8_t id) const { return bits[id >> 3] & (1u << (id & 7)); }
-  void add(uint8_t id) { bits[id >> 3] = static_cast<uint8_t>(bits[id >> 3] | (1u << (id & 7))); }
+  // A bit by table: a variable shift is a loop on AVR.
+  __attribute__((always_inline)) static uint8_t bit(uint8_t id) {
+    static const uint8_t kBit[8] INSTINCT_FLASH = {1, 2, 4, 8, 16, 32, 64, 128};
+    return flashByte(kBit + (id & 7));
+  }
+  // 8-bit shifts, spelled out: promoted to int, -Os shifts in a loop.
+  __attribute__((always_inline)) static uint8_t byteOf(uint8_t id) { return static_cast<uint8_t>(static_cast<uint8_t>(id >> 1) >> 2); }
+  __attribute__((always_inline)) bool has(uint8_t id) const { return bits[byteOf(id)] & bit(id); }
+  void add(uint8_t id) { bits[byteOf(id)] = static_cast<uint8_t>(bits[byteOf(id)] | bit(id)); }
   void clear() {
     for (uint8_t& b : bits) b = 0;
+  }
+  __attribute__((always_inline)) static uint8_t ones(uint8_t b) {
+    static const uint8_t kOnes[16] INSTINCT_FLASH = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    const uint8_t high = static_cast<uint8_t>(static_cast<uint8_t>((b >> 4) | (b << 4)) & 15);  // one SWAP on AVR
+    return static_cast<uint8_t>(flashByte(kOnes + (b & 15)) + flashByte(kOnes + high));
+  }
+  // prefix[j]: the IDs in use below 8 * j (IDs are 1..255, so a byte holds it).
+  void prefixes(uint8_t* prefix) const {
+    uint8_t n = 0;
+    for (uint8_t j = 0; j < 32; ++j) {
+      prefix[j] = n;
+      n = static_cast<uint8_t>(n + ones(bits[j]));
+    }
+  }
+  // The IDs in use below id.
+  __attribute__((always_inline)) uint8_t rank(uint8_t id, const uint8_t* prefix) const {
+    const uint8_t j = byteOf(id);
+    return static_cast<uint8_t>(prefix[j] + ones(static_cast<uint8_t>(bits[j] & (bit(id) - 1))));
   }
 };
 
@@ -181,12 +211,8 @@ class Planner {
       if (fieldWidth<Id>(t) == 2) p[1] = static_cast<uint8_t>(f[i] >> 8);
       p += fieldWidth<Id>(t);
     }
-#if INSTINCT_MONITOR
-    engine_.rt_.setFlagsAt(static_cast<typename Runtime<Id>::G>(engine_.rt_.base[k] + index), 0);
-#endif
-#if INSTINCT_COUNTERS
-    engine_.rt_.counter(kind, index) = ElementCounters{0, 0};  // D C before the first check
-#endif
+    // Its monitor flags and counters are 0 already: reserve() cleared them,
+    // and records only ever move within [0, count).
     ++engine_.plan_.count.n[k];
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind) {
@@ -208,18 +234,6 @@ class Planner {
     }
 #endif
     return findElement(engine_.plan_, id, kind, index);
-  }
-
-  // find() for an element that must be of kind `want`.
-  bool findAs(Id id, Kind want, Id& index) const {
-#if INSTINCT_ID_DIRECTORY
-    if (cfg_.idKind) {
-      Kind k = Kind::Action;
-      return find(id, k, index) && k == want;
-    }
-#endif
-    index = scanKind(engine_.plan_, want, id);
-    return index < engine_.plan_.n(want);
   }
 
   void describe(Kind k, Id index, ElementFields& out) const {
@@ -278,12 +292,52 @@ class Planner {
   // The plan cycle's test: inline, so an unchanged plan costs one flag.
   bool ready() { return changed_ ? checkNow() : wellFormed_; }
 
+  // The check's ID lookups. With 8-bit IDs the bitmap of IDs in use ranks an
+  // ID, and a table on the stack, a byte per element, holds the element of
+  // each rank as its number across the kinds in kind order: a lookup is a
+  // few reads, where a scan of the plan took 400 cycles on AVR. Otherwise
+  // find() (the ID directory, or a scan).
+  struct Lookup {
+    uint8_t prefix[IdsInUse<Id>::kPrefixBytes];
+    uint8_t* element = nullptr;
+  };
+  __attribute__((always_inline)) bool lookup(const Lookup& l, Id id, Kind& kind, Id& index) const {
+    if (!IdsInUse<Id>::kKept || !l.element) return find(id, kind, index);
+    if (!ids_.has(static_cast<uint8_t>(id))) return false;
+    // At most 255 elements here, so 8-bit arithmetic.
+    uint8_t g = l.element[ids_.rank(static_cast<uint8_t>(id), l.prefix)];
+    uint8_t k = 0;
+    for (uint8_t c; g >= (c = static_cast<uint8_t>(engine_.plan_.count.n[k])); ++k) g = static_cast<uint8_t>(g - c);
+    kind = static_cast<Kind>(k);
+    index = static_cast<Id>(g);
+    return true;
+  }
+  void fillLookup(Lookup& l) const {
+    ids_.prefixes(l.prefix);
+    uint8_t g = 0;
+    for (uint8_t k = 0; k < kKinds; ++k) {
+      const uint8_t* p = engine_.plan_.base[k];
+      const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
+      for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) l.element[ids_.rank(*p, l.prefix)] = g++;
+    }
+  }
+
   __attribute__((noinline)) bool checkNow() {
     changed_ = false;
     wellFormed_ = false;
     if (linked_) unlink();
-    if (!resolve(false)) return false;
-    resolve(true);
+    Lookup l;
+    if (IdsInUse<Id>::kKept) {
+      // With 8-bit IDs at most 255 elements: IDs are unique and 1..255.
+      l.element = static_cast<uint8_t*>(__builtin_alloca(static_cast<size_t>(engine_.plan_.nodes()) +
+                                                         engine_.plan_.n(Kind::Action) +
+                                                         engine_.plan_.n(Kind::CompetenceElement) +
+                                                         engine_.plan_.n(Kind::ActionPatternElement) +
+                                                         engine_.plan_.n(Kind::Drive) + 1));
+      fillLookup(l);
+    }
+    if (!resolve(false, l)) return false;
+    resolve(true, l);
     group(Kind::ActionPatternElement);
     group(Kind::CompetenceElement);
     linked_ = true;
@@ -320,7 +374,7 @@ class Planner {
   // SPEC §12 references. The check pass reports each problem and counts
   // every node's children (in the node firsts); the convert pass (on a plan
   // that passed) turns parents into node numbers and children into handles.
-  bool resolve(bool convert) {
+  bool resolve(bool convert, const Lookup& l) {
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
       cfg_.problems(Problem{c, k, engine_.plan_.idOf(k, i), field, ref});
@@ -344,7 +398,7 @@ class Planner {
         Id fi = 0;
         uint8_t* childAt = rec(k, i) + sizeof(Id);
         const Id child = readId<Id, RamMem>(childAt);
-        const bool found = find(child, fk, fi);
+        const bool found = lookup(l, child, fk, fi);
         if (!found || kindIndex(fk) > kindIndex(Kind::Competence))
           problem(found ? ProblemCode::WrongChildKind : ProblemCode::MissingChild, k, i, isDrive ? 2 : 3, child);
         else if (convert)
@@ -353,8 +407,9 @@ class Planner {
         const Kind want = k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
         uint8_t* parentAt = parentSlot(k, i);
         const Id parent = readId<Id, RamMem>(parentAt);
-        if (!findAs(parent, want, fi)) {
-          problem(find(parent, fk, fi) ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
+        const bool parentFound = lookup(l, parent, fk, fi);
+        if (!parentFound || fk != want) {
+          problem(parentFound ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
           continue;
         }
         const Wide<Id> node = want == Kind::Competence ? engine_.plan_.n(Kind::ActionPattern) + fi : fi;
@@ -388,7 +443,8 @@ class Planner {
     const bool ces = k == Kind::CompetenceElement;
     const Wide<Id> from = ces ? engine_.plan_.n(Kind::ActionPattern) : 0;
     const Wide<Id> to = ces ? engine_.plan_.nodes() : engine_.plan_.n(Kind::ActionPattern);
-    auto slot = [&](Id e) { return parentSlot(k, e); };
+    uint8_t* const slots = parentSlot(k, 0);  // ID-wide, one per element
+    auto slot = [&](Id e) { return slots + static_cast<size_t>(e) * sizeof(Id); };
     // Firsts from the counts; then each element's destination replaces its
     // parent, and the firsts, advanced past each run, are shifted back.
     Id at = 0;
@@ -406,21 +462,22 @@ class Planner {
     for (Wide<Id> j = to; j-- > from + 1;) writeId<Id>(firstSlot(j), readId<Id, RamMem>(firstSlot(j - 1)));
     if (to > from) writeId<Id>(firstSlot(from), 0);
     // Follow each cycle of the permutation.
+    const Swapper swap(*this, k);
     for (Id e = 0; e < n; ++e)
       for (Id d; (d = readId<Id, RamMem>(slot(e))) != e;) {
-        swapElements(k, e, d);
+        swap(e, d);
         swapBytes(slot(e), slot(d), sizeof(Id));
       }
     // Within each run: priority (order), stably, by adjacent swaps.
     const bool descending = ces;
-    auto key = [&](Id e) { return readId<Id, RamMem>(rec(k, e) + 2 * sizeof(Id)); };  // priority or order
+    auto key = [&](Id e) { return readId<Id, RamMem>(swap.record(e) + 2 * sizeof(Id)); };  // priority or order
     for (Wide<Id> j = from; j < to; ++j) {
       const Id first = engine_.plan_.nodeFirst(j), end = engine_.plan_.nodeEnd(j);
       for (Id i = static_cast<Id>(first + 1); i < end; ++i)
         for (Id m = i; m > first; --m) {
           const Id a = key(m), b = key(static_cast<Id>(m - 1));
           if (descending ? a <= b : a >= b) break;
-          swapElements(k, m, static_cast<Id>(m - 1));
+          swap(m, static_cast<Id>(m - 1));
         }
     }
 #if INSTINCT_ID_DIRECTORY
@@ -428,26 +485,41 @@ class Planner {
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
 #endif
   }
-  // Swaps two records of kind k and their monitor flags.
-  void swapElements(Kind k, Id a, Id b) {
-    swapBytes(rec(k, a), rec(k, b), RecordSize<Id>::at(k));
+  // Swaps two records of one kind and their monitor flags; the kind's
+  // addresses and sizes are looked up once.
+  struct Swapper {
+    uint8_t* records;
+    uint8_t size;
 #if INSTINCT_MONITOR
-    Runtime<Id>& rt = engine_.rt_;
-    if (rt.flaggedElements) {
-      const auto ga = static_cast<typename Runtime<Id>::G>(rt.base[kindIndex(k)] + a);
-      const auto gb = static_cast<typename Runtime<Id>::G>(rt.base[kindIndex(k)] + b);
-      const uint8_t fa = rt.flagsAt(ga);
-      rt.setFlagsAt(ga, rt.flagsAt(gb));
-      rt.setFlagsAt(gb, fa);
-    }
+    Runtime<Id>* rt;  // null when no element has flags
+    typename Runtime<Id>::G flagsBase;
 #endif
-  }
-  static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
-    for (uint8_t i = 0; i < n; ++i) {
-      const uint8_t t = a[i];
-      a[i] = b[i];
-      b[i] = t;
+    Swapper(Planner& p, Kind k) : records(p.rec(k, 0)), size(RecordSize<Id>::at(k)) {
+#if INSTINCT_MONITOR
+      rt = p.engine_.rt_.flaggedElements ? &p.engine_.rt_ : nullptr;
+      flagsBase = static_cast<typename Runtime<Id>::G>(p.engine_.rt_.base[kindIndex(k)]);
+#endif
     }
+    uint8_t* record(Id i) const { return records + View::scaled(i, size); }
+    void operator()(Id a, Id b) const {
+      swapBytes(record(a), record(b), size);
+#if INSTINCT_MONITOR
+      if (rt) {
+        const auto ga = static_cast<typename Runtime<Id>::G>(flagsBase + a);
+        const auto gb = static_cast<typename Runtime<Id>::G>(flagsBase + b);
+        const uint8_t fa = rt->flagsAt(ga);
+        rt->setFlagsAt(ga, rt->flagsAt(gb));
+        rt->setFlagsAt(gb, fa);
+      }
+#endif
+    }
+  };
+  static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
+    do {
+      const uint8_t t = *a;
+      *a++ = *b;
+      *b++ = t;
+    } while (--n);
   }
 
   // Linked form -> build form.

@@ -120,11 +120,14 @@ struct Runtime {
 #if INSTINCT_COUNTERS
     counters = reinterpret_cast<ElementCounters*>(buf);
     for (uint8_t k = 0; k < kKinds; ++k) kindCounters[k] = counters + base[k];
-    buf += total(cap) * sizeof(ElementCounters);
+    // Zero from the start, so `D C` reads 0 before the first check.
+    const size_t counterBytes = total(cap) * sizeof(ElementCounters);
+    for (size_t i = 0; i < counterBytes; ++i) buf[i] = 0;
+    buf += counterBytes;
 #endif
 #if INSTINCT_MONITOR
     monitorFlags = buf;
-    for (size_t i = 0; i < (total(cap) * 6 + 7) / 8; ++i) buf[i] = 0;
+    for (size_t i = 0, n = (total(cap) * 6 + 7) / 8; i < n; ++i) buf[i] = 0;
     flaggedElements = 0;
 #endif
   }
