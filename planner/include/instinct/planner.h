@@ -301,16 +301,22 @@ class Planner {
     uint8_t prefix[IdsInUse<Id>::kPrefixBytes];
     uint8_t* element = nullptr;
   };
-  __attribute__((always_inline)) bool lookup(const Lookup& l, Id id, Kind& kind, Id& index) const {
-    if (!IdsInUse<Id>::kKept || !l.element) return find(id, kind, index);
-    if (!ids_.has(static_cast<uint8_t>(id))) return false;
-    // At most 255 elements here, so 8-bit arithmetic.
-    uint8_t g = l.element[ids_.rank(static_cast<uint8_t>(id), l.prefix)];
-    uint8_t k = 0;
-    for (uint8_t c; g >= (c = static_cast<uint8_t>(engine_.plan_.count.n[k])); ++k) g = static_cast<uint8_t>(g - c);
-    kind = static_cast<Kind>(k);
-    index = static_cast<Id>(g);
-    return true;
+  // The element of an ID as its number across the kinds in kind order
+  // (Actions, Patterns, Competences, CEs, APEs, Drives). For the first three
+  // kinds that is the child handle, and a pattern's or competence's node
+  // number is it minus the Actions. kNoElement when no element has the ID.
+  static constexpr Wide<Id> kNoElement = static_cast<Wide<Id>>(~static_cast<Wide<Id>>(0));
+  __attribute__((noinline)) Wide<Id> elementOf(const Lookup& l, Id id) const {
+    if (IdsInUse<Id>::kKept) {
+      if (!ids_.has(static_cast<uint8_t>(id))) return kNoElement;
+      return l.element[ids_.rank(static_cast<uint8_t>(id), l.prefix)];
+    }
+    Kind k = Kind::Action;
+    Id i = 0;
+    if (!find(id, k, i)) return kNoElement;
+    Wide<Id> g = i;
+    for (uint8_t j = 0; j < kindIndex(k); ++j) g = static_cast<Wide<Id>>(g + engine_.plan_.count.n[j]);
+    return g;
   }
   void fillLookup(Lookup& l) const {
     ids_.prefixes(l.prefix);
@@ -327,7 +333,7 @@ class Planner {
     wellFormed_ = false;
     if (linked_) unlink();
     Lookup l;
-    if (IdsInUse<Id>::kKept) {
+    if (IdsInUse<Id>::kKept) {  // else elementOf() uses find()
       // With 8-bit IDs at most 255 elements: IDs are unique and 1..255.
       l.element = static_cast<uint8_t*>(__builtin_alloca(static_cast<size_t>(engine_.plan_.nodes()) +
                                                          engine_.plan_.n(Kind::Action) +
@@ -388,33 +394,38 @@ class Planner {
       }
       for (Wide<Id> j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
     }
+    const Wide<Id> nA = engine_.plan_.n(Kind::Action);
+    const Wide<Id> handles = static_cast<Wide<Id>>(nA + nodes);  // Actions, Patterns, Competences
     static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
                                                          kindIndex(Kind::ActionPatternElement)};
     for (uint8_t w = 0; w < 3; ++w) {
       const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
       const bool isDrive = k == Kind::Drive;
-      for (Id i = 0; i < engine_.plan_.n(k); ++i) {
-        Kind fk = Kind::Action;
-        Id fi = 0;
-        uint8_t* childAt = rec(k, i) + sizeof(Id);
+      const uint8_t stride = RecordSize<Id>::at(k);
+      uint8_t* childAt = rec(k, 0) + sizeof(Id);
+      uint8_t* parentAt = isDrive ? nullptr : parentSlot(k, 0);
+      // A CE's parent is a Competence, an APE's a Pattern.
+      const Wide<Id> parentsFrom = static_cast<Wide<Id>>(k == Kind::CompetenceElement ? nA + engine_.plan_.n(Kind::ActionPattern) : nA);
+      const Wide<Id> parentsTo = k == Kind::CompetenceElement ? handles : static_cast<Wide<Id>>(nA + engine_.plan_.n(Kind::ActionPattern));
+      for (Id i = 0; i < engine_.plan_.n(k); ++i, childAt += stride) {
         const Id child = readId<Id, RamMem>(childAt);
-        const bool found = lookup(l, child, fk, fi);
-        if (!found || kindIndex(fk) > kindIndex(Kind::Competence))
-          problem(found ? ProblemCode::WrongChildKind : ProblemCode::MissingChild, k, i, isDrive ? 2 : 3, child);
+        const Wide<Id> g = elementOf(l, child);
+        if (g >= handles)
+          problem(g == kNoElement ? ProblemCode::MissingChild : ProblemCode::WrongChildKind, k, i, isDrive ? 2 : 3, child);
         else if (convert)
-          writeId<Id>(childAt, engine_.plan_.handleOf(fk, fi));
+          writeId<Id>(childAt, static_cast<uint16_t>(g));
         if (isDrive) continue;
-        const Kind want = k == Kind::CompetenceElement ? Kind::Competence : Kind::ActionPattern;
-        uint8_t* parentAt = parentSlot(k, i);
-        const Id parent = readId<Id, RamMem>(parentAt);
-        const bool parentFound = lookup(l, parent, fk, fi);
-        if (!parentFound || fk != want) {
-          problem(parentFound ? ProblemCode::WrongParentKind : ProblemCode::MissingParent, k, i, 2, parent);
+        uint8_t* const at = parentAt;
+        parentAt += sizeof(Id);
+        const Id parent = readId<Id, RamMem>(at);
+        const Wide<Id> pg = elementOf(l, parent);
+        if (pg < parentsFrom || pg >= parentsTo) {
+          problem(pg == kNoElement ? ProblemCode::MissingParent : ProblemCode::WrongParentKind, k, i, 2, parent);
           continue;
         }
-        const Wide<Id> node = want == Kind::Competence ? engine_.plan_.n(Kind::ActionPattern) + fi : fi;
+        const Wide<Id> node = static_cast<Wide<Id>>(pg - nA);
         if (convert)
-          writeId<Id>(parentAt, static_cast<uint16_t>(node));
+          writeId<Id>(at, static_cast<uint16_t>(node));
         else
           writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
       }
