@@ -200,19 +200,23 @@ struct LineBuffer {
   void put(char c) {
     if (n < sizeof(text)) text[n++] = c;
   }
-  void number(int32_t v) {
+  // Every number a reply holds fits a size_t: 16-bit division on AVR, where
+  // 32-bit division would pull in another 200 bytes of libgcc.
+  using Magnitude = size_t;
+  void number(Magnitude v, bool negative = false) {
     if (n && text[n - 1] != ' ') put(' ');
-    if (v < 0) {
-      put('-');
-      v = -v;
-    }
-    char digits[10];
+    if (negative) put('-');
+    char digits[20];
     uint8_t k = 0;
     do {
       digits[k++] = static_cast<char>('0' + v % 10);
       v /= 10;
     } while (v);
     while (k) put(digits[--k]);
+  }
+  void signedNumber(int16_t v) {
+    const bool negative = v < 0;
+    number(negative ? static_cast<uint16_t>(-static_cast<uint16_t>(v)) : static_cast<uint16_t>(v), negative);
   }
   void send(const Output* out) {
     if (out && out->line) out->line(out->context, text, n);
@@ -249,7 +253,10 @@ __attribute__((noinline)) CommandResult replyCommand(Target& t, const ParsedComm
           line.put(letterOfKind(kind));
           const char* spec = fieldSpec(kind);
           for (uint8_t i = 0; i < e.n; ++i)
-            line.number(flashByte(spec + i) == 's' ? static_cast<int16_t>(e.f[i]) : static_cast<int32_t>(e.f[i]));
+            if (flashByte(spec + i) == 's')
+              line.signedNumber(static_cast<int16_t>(e.f[i]));
+            else
+              line.number(e.f[i]);
         } else {
           line.number(pc.v[0]);
 #if INSTINCT_COUNTERS
@@ -265,7 +272,7 @@ __attribute__((noinline)) CommandResult replyCommand(Target& t, const ParsedComm
         static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
         for (uint8_t i = 0; i < kKinds; ++i) line.number(t.counts().n[flashByte(kOrder + i)]);
       } else {
-        line.number(static_cast<int32_t>(t.bytesUsed()));
+        line.number(t.bytesUsed());
       }
       break;
     default:  // 'I'

@@ -222,10 +222,11 @@ Status Engine<Id, Mem>::runPlan() {
 
 template <class Id, class Mem>
 void Engine<Id, Mem>::processTimers(uint16_t t) {
-  const Id nd = plan_.n(Kind::Drive);
-  for (Id d = 0; d < nd; ++d) {
-    const DriveRec<Id>* rec = plan_.drive(d);
-    DriveRt<Id>& s = rt_.drives[d];
+  // Records and states walked by pointer: indexing costs a multiply each.
+  const DriveRec<Id>* rec = plan_.drive(0);
+  DriveRt<Id>* state = rt_.drives;
+  for (Id d = plan_.n(Kind::Drive); d; --d, ++rec, ++state) {
+    DriveRt<Id>& s = *state;
     if (rd<Mem>(rec->interval) != 0)
       s.intervalCounter = static_cast<uint16_t>(s.intervalCounter > t ? s.intervalCounter - t : 0);
     const Id rampInterval = static_cast<Id>(rd<Mem>(rec->rampInterval));
