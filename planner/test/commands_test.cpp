@@ -1034,3 +1034,101 @@ TEST(Commands_Range, DisplayIdsAreIdWide) {
   expectRefused(wide, "D N 65536", Refusal::OutOfRange, 1);
   expectRefused(wide, "D N 65535", Refusal::NotFound, 1);
 }
+
+// ------------------------------------------------------------------ check
+
+// Every ID from 1 to 255 in use, in scrambled order across the kinds, each
+// reference pointing forward or back: with 8-bit IDs check() finds references
+// by their rank in the bitmap of IDs in use (every byte of it, and the last
+// ID), with 16-bit IDs by a scan. Both must link the plan the same way, so
+// that every element reads back as the command that added it.
+std::vector<std::string> fullIdPlan() {
+  const int nA = 100, nP = 20, nL = 100, nC = 10, nE = 20, nD = 5;
+  int next = 0;
+  auto id = [&]() { return (next++ * 97) % 255 + 1; };  // 97 is prime to 255: a permutation
+  std::vector<int> a, p, l, c, e, d;
+  for (int i = 0; i < nA; ++i) a.push_back(id());
+  for (int i = 0; i < nP; ++i) p.push_back(id());
+  for (int i = 0; i < nL; ++i) l.push_back(id());
+  for (int i = 0; i < nC; ++i) c.push_back(id());
+  for (int i = 0; i < nE; ++i) e.push_back(id());
+  for (int i = 0; i < nD; ++i) d.push_back(id());
+  std::vector<std::string> lines{"R I " + std::to_string(nP) + " " + std::to_string(nL) + " " + std::to_string(nC) +
+                                 " " + std::to_string(nE) + " " + std::to_string(nD) + " " + std::to_string(nA)};
+  auto s = [](int v) { return std::to_string(v); };
+  for (int i = 0; i < nD; ++i) lines.push_back("A D " + s(d[i]) + " " + s(c[i * 2]) + " " + s(i + 1) + " 0 1 2 0 0 0 0 0 0");
+  for (int i = 0; i < nE; ++i)
+    lines.push_back("A E " + s(e[i]) + " " + s(c[i / 2]) + " " + s(p[i]) + " " + s(i % 3) + " 0 1 2 0 0 0");
+  for (int i = 0; i < nL; ++i) lines.push_back("A L " + s(l[i]) + " " + s(p[i % nP]) + " " + s(a[i]) + " " + s(i / nP));
+  for (int i = 0; i < nC; ++i) lines.push_back("A C " + s(c[i]) + " " + s(i % 2));
+  for (int i = 0; i < nP; ++i) lines.push_back("A P " + s(p[i]));
+  for (int i = 0; i < nA; ++i) lines.push_back("A A " + s(a[i]) + " " + s(i) + " " + s(-i));
+  return lines;
+}
+
+template <class Id>
+void expectFullIdPlanLinks() {
+  Rig<Id> rig;
+  const std::vector<std::string> lines = fullIdPlan();
+  for (const std::string& l : lines) ASSERT_TRUE(rig.cmd(l).ok()) << l;
+  ASSERT_TRUE(rig.planner().check());
+  EXPECT_EQ(rig.ask("D H"), "255");
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> w = split(lines[i]);
+    EXPECT_EQ(rig.ask("D N " + w[2]), lines[i]);
+  }
+}
+
+TEST(Commands_Check, EveryIdUpTo255LinksWith8BitIds) { expectFullIdPlanLinks<uint8_t>(); }
+TEST(Commands_Check, EveryIdUpTo255LinksWith16BitIds) { expectFullIdPlanLinks<uint16_t>(); }
+
+// A bad reference among 255 IDs is told apart as the scan tells it apart:
+// no such ID (0, the one ID never in use), or the wrong kind.
+TEST(Commands_Check, BadReferencesAmongEveryIdAreClassified) {
+  for (int variant = 0; variant < 3; ++variant) {
+    Rig<uint8_t> narrow;
+    Rig<uint16_t> wide;
+    std::vector<std::string> lines = fullIdPlan();
+    // The first CE line: A E id parent child ...
+    size_t ce = 0;
+    while (lines[ce].compare(0, 3, "A E") != 0) ++ce;
+    std::vector<std::string> w = split(lines[ce]);
+    const std::string actionId = split(lines.back())[2];
+    if (variant == 0) w[3] = "0";       // parent: missing
+    if (variant == 1) w[3] = actionId;  // parent: an action
+    if (variant == 2) w[4] = w[2];      // child: itself, a CE
+    lines[ce] = joinWords(w);
+    for (const std::string& l : lines) {
+      ASSERT_TRUE(narrow.cmd(l).ok()) << l;
+      ASSERT_TRUE(wide.cmd(l).ok()) << l;
+    }
+    std::vector<std::string> narrowProblems, wideProblems;
+    auto sinkInto = [](std::vector<std::string>& out) {
+      ProblemSink sink;
+      sink.context = &out;
+      sink.onProblem = [](void* ctx, const Problem& p) {
+        static_cast<std::vector<std::string>*>(ctx)->push_back(std::to_string(static_cast<int>(p.code)) + " " +
+                                                               std::to_string(p.id) + " field " +
+                                                               std::to_string(p.field) + " ref " + std::to_string(p.ref));
+      };
+      return sink;
+    };
+    narrow.planner().setProblemSink(sinkInto(narrowProblems));
+    wide.planner().setProblemSink(sinkInto(wideProblems));
+    EXPECT_FALSE(narrow.planner().check()) << variant;
+    EXPECT_FALSE(wide.planner().check()) << variant;
+    const ProblemCode want[] = {ProblemCode::MissingParent, ProblemCode::WrongParentKind, ProblemCode::WrongChildKind};
+    const uint8_t field = variant == 2 ? 3 : 2;
+    const std::string ref = variant == 2 ? w[2] : w[3];
+    EXPECT_EQ(narrowProblems, (std::vector<std::string>{std::to_string(static_cast<int>(want[variant])) + " " + w[2] +
+                                                        " field " + std::to_string(field) + " ref " + ref}))
+        << variant;
+    EXPECT_EQ(narrowProblems, wideProblems) << variant;
+    // Refused, both still in build form: every element reads back as added.
+    for (size_t i = 1; i < lines.size(); ++i) {
+      const std::string id = split(lines[i])[2];
+      EXPECT_EQ(narrow.ask("D N " + id), lines[i]) << variant;
+      EXPECT_EQ(wide.ask("D N " + id), lines[i]) << variant;
+    }
+  }
+}

@@ -264,7 +264,9 @@ class Planner {
 
   // Checks SPEC §12 and links the plan if anything changed since the last
   // check, reporting each problem to config.problems. True when well formed
-  // (the runtime state is then reset to its initial values).
+  // (the runtime state is then reset to its initial values). With 8-bit IDs
+  // it takes one byte of stack per element plus 32 while it runs (see
+  // Lookup); runPlan() and processTimers() check first when the plan changed.
   bool check() {
     if (!changed_) return wellFormed_;
     return checkNow();
