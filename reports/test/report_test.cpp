@@ -251,9 +251,11 @@ TEST(GatedValues, AreTakenFromTheBenchOutput) {
                       {"plan_ram_bytes", 1280},
                       {"static_ram_bytes", 369},
                       {"flash_bytes", nullptr},
+                      {"load_cycles", 315000},
                       {"trace_matches_host", true}};
   const json v = gatedValues(bench);
   EXPECT_EQ(v["net_cycles_median"], 1807);
+  EXPECT_EQ(v["load_cycles"], 315000);
   EXPECT_EQ(v["net_cycles_max"], 7707);
   EXPECT_TRUE(v["flash_bytes"].is_null());
   EXPECT_EQ(v["trace_matches_host"], true);

@@ -51,6 +51,7 @@ const std::vector<GatedFigure>& gatedFigures() {
       {"plan_ram_bytes", "the plan's RAM (S S, or the image's runtime state)"},
       {"static_ram_bytes", ".data + .bss of the bench firmware"},
       {"flash_bytes", "flash the core adds (bench ELF minus baseline ELF)"},
+      {"load_cycles", "CPU cycles to load the plan: the text commands and check(), or the image's attach"},
       {"trace_matches_host", "the AVR's trace equals instinct run's (must be true)"},
   };
   return figures;
@@ -76,6 +77,7 @@ json gatedValues(const json& bench) {
   j["plan_ram_bytes"] = get("plan_ram_bytes");
   j["static_ram_bytes"] = get("static_ram_bytes");
   j["flash_bytes"] = get("flash_bytes");
+  j["load_cycles"] = get("load_cycles");
   j["trace_matches_host"] = get("trace_matches_host");
   return j;
 }

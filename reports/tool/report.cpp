@@ -786,14 +786,14 @@ std::string markdown(Context& c, double seconds) {
       for (const Excess& x : c.gate.exceeded) md << x.line() << "\n";
       md << "```\n\n";
     }
-    Table g({"entry", "net median", "net max", "stack", "plan RAM", "static RAM", "flash"}, "lrrrrrr");
+    Table g({"entry", "net median", "net max", "stack", "plan RAM", "static RAM", "flash", "load"}, "lrrrrrrr");
     for (const BudgetEntry& e : c.budget.entries) {
       const EntryFigures* f = nullptr;
       for (const EntryFigures& x : c.gateFigures)
         if (x.label == e.label) f = &x;
       std::vector<std::string> row = {e.label};
-      for (const char* k :
-           {"net_cycles_median", "net_cycles_max", "stack_bytes", "plan_ram_bytes", "static_ram_bytes", "flash_bytes"}) {
+      for (const char* k : {"net_cycles_median", "net_cycles_max", "stack_bytes", "plan_ram_bytes", "static_ram_bytes",
+                            "flash_bytes", "load_cycles"}) {
         const double v = f && f->values.contains(k) && f->values[k].is_number() ? f->values[k].get<double>() : kNaN;
         const double lim = e.limits.contains(k) ? e.limits[k].get<double>() : kNaN;
         row.push_back(fmtNum(v) + " / " + fmtNum(lim));
