@@ -138,8 +138,19 @@ class Engine {
   }
   bool isOr(Id c) const { return rd<Mem>(plan_.competence(c)->useOR) != 0; }
   Id cePriority(Id ce) const { return static_cast<Id>(rd<Mem>(plan_.ce(ce)->priority)); }
+  // Every CE of [first, end) NOT_TESTED (0), latches kept: a byte (two CEs)
+  // at a time, and a nibble at an odd first or an odd end.
   void clearCompetence(Id first, Id end) {
-    for (Id i = first; i < end; ++i) setCEState(i, CEState::NotTested);
+    if (first >= end) return;
+    uint8_t* f = rt_.ceFlags + (first >> 1);
+    uint8_t* const last = rt_.ceFlags + ((end - 1) >> 1);
+    constexpr uint8_t kLow = rtbits::kCEState, kHigh = rtbits::kCEState << 4;
+    if (first & 1) {
+      *f = static_cast<uint8_t>(*f & ~kHigh);
+      ++f;
+    }
+    for (; f < last; ++f) *f = static_cast<uint8_t>(*f & ~(kLow | kHigh));
+    if (f == last) *f = static_cast<uint8_t>(*f & ~((end & 1) ? kLow : (kLow | kHigh)));
   }
   __attribute__((noinline)) bool releases(Id ce);  // the CE releaser, out of line: called from several places
 };
