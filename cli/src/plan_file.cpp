@@ -352,13 +352,12 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
         if (it != lineOfId.end() && other)
           msg += " (by the " + std::string(kindCommand(other->kind)) + " on line " + std::to_string(it->second) + ")";
       }
-      Kind kind;
-      if (r.refusal == Refusal::NoRoom && pc.group == 'A' && kindOfLetter(pc.letter, kind)) {
+      if (r.refusal == Refusal::NoRoom && pc.group == 'A') {
         if (reservedAt == 0)
           msg += " (no R I before this line reserved room)";
         else
           msg += " (the R I on line " + std::to_string(reservedAt) + " reserved room for " +
-                 std::to_string(+s.planner->capacity()[kind]) + ")";
+                 std::to_string(+s.planner->capacity()[pc.kind]) + ")";
       }
       diags.push_back({file, lineNo, r.column, msg + (lenient ? " (line skipped)" : ""), lenient});
       continue;
@@ -369,7 +368,7 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
       reservedAt = pc.letter == 'I' ? lineNo : 0;
     } else if (pc.group == 'A') {
       ElementDesc e;
-      kindOfLetter(pc.letter, e.kind);
+      e.kind = pc.kind;
       const char* spec = fieldSpec(e.kind);
       for (uint8_t f = 0; f < pc.n; ++f)
         e.fields.push_back(spec[f] == 's' ? static_cast<int16_t>(pc.v[f]) : static_cast<int32_t>(pc.v[f]));

@@ -90,6 +90,10 @@ __attribute__((always_inline)) inline bool endsText(const char* p, const char* l
   const char c = *p;
   return c == '\0' || c == '\r' || c == '\n' || (c == '/' && p + 1 < limit && p[1] == '/');
 }
+// Whether nothing is left to read at p: the limit, or the end of the text.
+__attribute__((always_inline)) inline bool atEnd(const char* p, const char* limit) {
+  return p == limit || endsText(p, limit);
+}
 __attribute__((always_inline)) inline bool endsWord(const char* p, const char* limit) { return *p == ' ' || *p == '\t' || endsText(p, limit); }
 __attribute__((always_inline)) inline const char* skipBlanks(const char* p, const char* limit) {
   while (p < limit && (*p == ' ' || *p == '\t')) ++p;
@@ -117,11 +121,11 @@ __attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, 
   pc.n = 0;
   const char* const limit = s + len;
   const char* p = skipBlanks(s, limit);
-  if (p == limit || detail::endsText(p, limit)) return CommandResult();
+  if (detail::atEnd(p, limit)) return CommandResult();
   const char* end = wordEnd(p, limit);
   if (end - p == 4 && p[0] == 'P' && p[1] == 'L' && p[2] == 'A' && p[3] == 'N') {
     p = skipBlanks(end, limit);
-    if (p == limit || detail::endsText(p, limit)) return CommandResult();
+    if (detail::atEnd(p, limit)) return CommandResult();
     end = wordEnd(p, limit);
   }
   pc.commandColumn = static_cast<uint16_t>(p - s + 1);
@@ -137,7 +141,7 @@ __attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, 
   }
   const char group = *p;
   p = skipBlanks(end, limit);
-  if (p == limit || detail::endsText(p, limit) || wordEnd(p, limit) != p + 1) return unknown;
+  if (detail::atEnd(p, limit) || wordEnd(p, limit) != p + 1) return unknown;
   const char letter = *p++;
   const char* spec;
   Kind kind = Kind::Action;
@@ -149,7 +153,7 @@ __attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, 
   for (uint8_t f = 0;; ++f) {
     const char type = static_cast<char>(flashByte(spec + f));
     p = skipBlanks(p, limit);
-    const bool more = p < limit && !detail::endsText(p, limit);
+    const bool more = p < limit && !detail::endsText(p, limit);  // !atEnd(), as -Os keeps this loop tighter
     const uint16_t col = static_cast<uint16_t>(p - s + 1);
     const uint8_t field = static_cast<uint8_t>(f + 1);
     if (!type) {
@@ -223,9 +227,11 @@ struct LineBuffer {
   }
 };
 
-}  // namespace detail
-
-namespace detail {
+// The kinds in the order R I and S C list their counts: AP APE C CE D A.
+inline uint8_t listedKind(uint8_t i) {
+  static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
+  return flashByte(kOrder + i);
+}
 
 inline CommandResult refusal(const ParsedCommand& pc, Refusal r, uint8_t field) {
   return CommandResult{r, field, field ? pc.col[field - 1] : pc.commandColumn};
@@ -269,8 +275,7 @@ __attribute__((noinline)) CommandResult replyCommand(Target& t, const ParsedComm
       break;
     case 'S':
       if (pc.letter == 'C') {
-        static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
-        for (uint8_t i = 0; i < kKinds; ++i) line.number(t.counts().n[flashByte(kOrder + i)]);
+        for (uint8_t i = 0; i < kKinds; ++i) line.number(t.counts().n[listedKind(i)]);
       } else {
         line.number(t.bytesUsed());
       }
@@ -306,10 +311,8 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
         t.clear();
         return CommandResult();
       } else {
-        // R I lists AP APE C CE D A.
-        static const uint8_t kOrder[kKinds] INSTINCT_FLASH = {1, 4, 2, 3, 5, 0};
         Counts<Id> cap;
-        for (uint8_t i = 0; i < kKinds; ++i) cap.n[flashByte(kOrder + i)] = static_cast<Id>(pc.v[i]);
+        for (uint8_t i = 0; i < kKinds; ++i) cap.n[detail::listedKind(i)] = static_cast<Id>(pc.v[i]);
         const Refusal r = t.reserve(cap);
         return r == Refusal::None ? CommandResult() : detail::refusal(pc, r, 0);
       }

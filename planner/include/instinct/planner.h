@@ -337,11 +337,7 @@ class Planner {
     Lookup l;
     if (IdsInUse<Id>::kKept) {  // else elementOf() uses find()
       // With 8-bit IDs at most 255 elements: IDs are unique and 1..255.
-      l.element = static_cast<uint8_t*>(__builtin_alloca(static_cast<size_t>(engine_.plan_.nodes()) +
-                                                         engine_.plan_.n(Kind::Action) +
-                                                         engine_.plan_.n(Kind::CompetenceElement) +
-                                                         engine_.plan_.n(Kind::ActionPatternElement) +
-                                                         engine_.plan_.n(Kind::Drive) + 1));
+      l.element = static_cast<uint8_t*>(__builtin_alloca(Runtime<Id>::total(engine_.plan_.count) + 1));
       fillLookup(l);
     }
     if (!resolve(false, l)) return false;
