@@ -71,7 +71,6 @@ class Engine {
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
-  int16_t sense_ = 0;  // the value the last releaser read (0 for TR/FL)
 
   // "No element": element counts stay below the largest ID.
   static constexpr Id kNone = kMax;
@@ -80,7 +79,8 @@ class Engine {
 
   void sortDrives();
   template <bool kDrive>
-  __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit);
+  __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit,
+                                                           Kind k, Id i);
   Status execDrive(Id d);
   Status execAction(Id a);
   Id enterPattern(Id p);
@@ -106,25 +106,25 @@ class Engine {
   }
   __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(e, k, i, 0);
+    if (monitorOn_) emitSlow(e, k, i, 0, 0);
 #else
     (void)e, (void)k, (void)i;
 #endif
   }
-  // After a releaser: the value it read is in sense_.
-  __attribute__((always_inline)) void emitSense(Kind k, Id i, const uint8_t* rel) {
+  // After a releaser at rel: v is the value it read (0 for TR/FL).
+  __attribute__((always_inline)) void emitSense(Kind k, Id i, const uint8_t* rel, int16_t v) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(Event::Sense, k, i, rel);
+    if (monitorOn_) emitSlow(Event::Sense, k, i, rel, v);
 #else
-    (void)k, (void)i, (void)rel;
+    (void)k, (void)i, (void)rel, (void)v;
 #endif
   }
 #if INSTINCT_MONITOR
   // Out of line, so the hot path only tests monitorOn_.
-  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, const uint8_t* rel) {
+  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, const uint8_t* rel, int16_t v) {
     if (!((rt_.globalFlags | rt_.monitorFlagsOf(k, i)) & eventBit(e))) return;
     const MonitorEvent ev{e, k, plan_.idOf(k, i), i, static_cast<uint16_t>(rel ? readId<Id, Mem>(rel) : 0),
-                          rel ? sense_ : int16_t(0)};
+                          v};
     monitor_->onEvent(monitor_->context, ev);
   }
 #endif
@@ -132,7 +132,7 @@ class Engine {
   CEState ceState(Id ce) const { return rt_.ceState(ce); }
   // Constant shifts only: a variable shift is a loop on AVR.
   void setCEState(Id ce, CEState s) {
-    uint8_t& f = rt_.ceFlags[ce >> 1];
+    uint8_t& f = rt_.ceFlags[byteOfNibble(ce)];
     const uint8_t v = static_cast<uint8_t>(s);
     f = static_cast<uint8_t>((ce & 1) ? (f & ~(rtbits::kCEState << 4)) | (v << 4) : (f & ~rtbits::kCEState) | v);
   }
@@ -186,9 +186,10 @@ Status Engine<Id, Mem>::runPlan() {
   monitorOn_ = monitor_ && monitor_->onEvent && (rt_.globalFlags || rt_.flaggedElements);
 #endif
   if (rt_.orderDirty) sortDrives();
-  const Id nd = plan_.n(Kind::Drive);
-  for (Id k = 0; k < nd; ++k) {
-    const Id d = rt_.order[k];
+  const Id* order = rt_.order;
+  for (Id k = plan_.n(Kind::Drive); k; --k) {
+    const Id d = *order++;
+    const Id handle = static_cast<Id>(d + 1);  // as rt_.running names it; Id-wide, not promoted
     DriveRt<Id>& s = rt_.drives[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const DriveRec<Id>* rec = plan_.drive(d);
@@ -201,11 +202,10 @@ Status Engine<Id, Mem>::runPlan() {
     if (pass) {
       driveStatus_ = status;
       const uint8_t* rel = rec->senseID.b;
-      pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched);
-      emitSense(Kind::Drive, d, rel);
+      pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched, Kind::Drive, d);
     }
     if (pass) {
-      if (rt_.running && rt_.running != d + 1)
+      if (rt_.running && rt_.running != handle)
         rt_.drives[rt_.running - 1].flags = static_cast<uint8_t>(
             (rt_.drives[rt_.running - 1].flags & ~rtbits::kDriveStatus) |
             static_cast<uint8_t>(DriveStatus::Interrupted));
@@ -213,7 +213,7 @@ Status Engine<Id, Mem>::runPlan() {
       if (statusOf(r) == IN_PROGRESS) {
         s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) |
                                        static_cast<uint8_t>(DriveStatus::Running));
-        rt_.running = static_cast<Id>(d + 1);
+        rt_.running = handle;
       } else {
         s.flags = 0;  // NOT_RUNNING, unlatched
         rt_.running = 0;
@@ -226,7 +226,7 @@ Status Engine<Id, Mem>::runPlan() {
       return r;
     }
     s.flags = 0;  // NOT_RUNNING, unlatched
-    if (rt_.running == d + 1) rt_.running = 0;
+    if (rt_.running == handle) rt_.running = 0;
   }
   return FAIL;
 }
@@ -276,46 +276,48 @@ inline bool belowRaised(int16_t v, int16_t t, H h) {
 // Reads a releaser (SPEC §3) laid out from `rel`: senseID, comparator,
 // senseValue, hysteresis, flexHysteresis (16-bit signed in a drive, ID-wide
 // in a CE). Few values are live across the sense callback, so the frame is
-// small; the value read is left in sense_ for the caller's Sense event.
+// small. Emits the Sense event for element i of kind k.
 template <class Id, class Mem>
 template <bool kDrive>
-bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit) {
+bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit, Kind k, Id i) {
   const uint8_t cmp = Mem::u8(rel + sizeof(Id));
   if (cmp == CMP_TR || cmp == CMP_FL) {
     const bool tr = cmp == CMP_TR;
     latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : (latchByte & ~latchBit));
-    sense_ = 0;
+    emitSense(k, i, rel, 0);
     return tr;
   }
-  if (driveStatus_ == DriveStatus::NotRunning) latchByte = static_cast<uint8_t>(latchByte & ~latchBit);
   const int16_t v = env_.readSense(env_.context, readId<Id, Mem>(rel));
-  sense_ = v;
-  constexpr uint8_t kHysteresisBytes = kDrive ? 2 : sizeof(Id);
-  const uint8_t* hf = rel + sizeof(Id) + 3;
-  if (driveStatus_ == DriveStatus::Interrupted) hf += kHysteresisBytes;  // flexible latch
-  using H = typename Pick<kDrive, int16_t, Id>::type;  // a drive's is signed 16-bit, a CE's an unsigned ID
-  const H h = kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
-  const bool latched = latchByte & latchBit;
+  // Step 3 (a NOT_RUNNING drive unlatches first) folded into the read: every
+  // path below writes the latch.
+  const bool latched = driveStatus_ != DriveStatus::NotRunning && (latchByte & latchBit);
   const int16_t t = static_cast<int16_t>(Mem::u16(rel + sizeof(Id) + 1));
+  // The hysteresis is read only for a latched GT or LT.
+  const auto hysteresis = [&]() __attribute__((always_inline)) {
+    constexpr uint8_t kHysteresisBytes = kDrive ? 2 : sizeof(Id);
+    const uint8_t* hf = rel + sizeof(Id) + 3;
+    if (driveStatus_ == DriveStatus::Interrupted) hf += kHysteresisBytes;  // flexible latch
+    using H = typename Pick<kDrive, int16_t, Id>::type;  // a drive's is signed 16-bit, a CE's an unsigned ID
+    return kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
+  };
   bool released = false;
   switch (Mem::u8(rel + sizeof(Id))) {
     case CMP_EQ: released = v == t; break;
     case CMP_NE: released = v != t; break;
-    case CMP_GT: released = latched ? aboveLowered(v, t, h) : v > t; break;
-    case CMP_LT: released = latched ? belowRaised(v, t, h) : v < t; break;
+    case CMP_GT: released = latched ? aboveLowered(v, t, hysteresis()) : v > t; break;
+    case CMP_LT: released = latched ? belowRaised(v, t, hysteresis()) : v < t; break;
     default: break;  // a bad comparator never releases
   }
   latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : (latchByte & ~latchBit));
+  emitSense(k, i, rel, v);
   return released;
 }
 
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce) {
-  const uint8_t* rel = plan_.ce(ce)->senseID.b;
-  const bool r = checkReleaser<false>(rel, rt_.ceFlags[ce >> 1],
-                                      static_cast<uint8_t>(rtbits::kCELatched << ((ce & 1) * 4)));
-  emitSense(Kind::CompetenceElement, ce, rel);
-  return r;
+  constexpr uint8_t kLow = rtbits::kCELatched, kHigh = rtbits::kCELatched << 4;
+  return checkReleaser<false>(plan_.ce(ce)->senseID.b, rt_.ceFlags[byteOfNibble(ce)], (ce & 1) ? kHigh : kLow,
+                              Kind::CompetenceElement, ce);
 }
 
 // One drive's subtree (SPEC §5-§8), walked without recursion: down through
@@ -370,8 +372,8 @@ template <class Id, class Mem>
 Status Engine<Id, Mem>::execAction(Id a) {
   executed(Kind::Action, a);
   const ActionRec<Id>* rec = plan_.action(a);
-  uint8_t& bits = rt_.checkForComplete[a >> 3];
-  const uint8_t bit = static_cast<uint8_t>(1u << (a & 7));
+  uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
+  const uint8_t bit = bitOf(a);
   const Status r = env_.executeAction(env_.context, rd<Mem>(rec->actionID),
                                        static_cast<int16_t>(rd<Mem>(rec->actionValue)),
                                        (bits & bit) != 0);
@@ -454,8 +456,9 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
   if (!current) {
     // Entry: highest released CE, trying groups from the top.
     clearCompetence(first, end);
-    for (Id i = first; i < end; ++i) {
-      if (cePriority(i) == 0) break;  // quirk: priority 0 is never taken
+    const CERec<Id>* rec = plan_.ce(first);
+    for (Id i = first; i < end; ++i, ++rec) {
+      if (rd<Mem>(rec->priority) == 0) break;  // quirk: priority 0 is never taken
       if (releases(i)) {
         ce = i;
         break;
@@ -466,8 +469,12 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     // Resume (Drive Execution Optimisation): keep the focus on `current`.
     ce = static_cast<Id>(current - 1);
     const Id p = cePriority(ce);
-    for (Id i = first; i < end; ++i)
-      if (cePriority(i) == p && ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
+    // The group of p is the run around ce: a competence's CEs are sorted
+    // highest priority first.
+    Id i = ce;
+    while (i > first && cePriority(static_cast<Id>(i - 1)) == p) --i;
+    for (; i < end && cePriority(i) == p; ++i)
+      if (ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
     for (;;) {
       const Id h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
       const bool reflex = plan_.childKind(h) == Kind::ActionPattern &&

@@ -73,13 +73,8 @@ struct IdsInUse<uint8_t> {
   static constexpr bool kKept = true;
   static constexpr uint8_t kPrefixBytes = 32;
   uint8_t bits[32] = {};
-  // A bit by table: a variable shift is a loop on AVR.
-  __attribute__((always_inline)) static uint8_t bit(uint8_t id) {
-    static const uint8_t kBit[8] INSTINCT_FLASH = {1, 2, 4, 8, 16, 32, 64, 128};
-    return flashByte(kBit + (id & 7));
-  }
-  // 8-bit shifts, spelled out: promoted to int, -Os shifts in a loop.
-  __attribute__((always_inline)) static uint8_t byteOf(uint8_t id) { return static_cast<uint8_t>(static_cast<uint8_t>(id >> 1) >> 2); }
+  __attribute__((always_inline)) static uint8_t bit(uint8_t id) { return bitOf(id); }
+  __attribute__((always_inline)) static uint8_t byteOf(uint8_t id) { return byteOfBit(id); }
   __attribute__((always_inline)) bool has(uint8_t id) const { return bits[byteOf(id)] & bit(id); }
   void add(uint8_t id) { bits[byteOf(id)] = static_cast<uint8_t>(bits[byteOf(id)] | bit(id)); }
   void clear() {

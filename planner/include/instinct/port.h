@@ -70,3 +70,20 @@ namespace instinct {
 inline uint8_t flashByte(const void* p) { return *static_cast<const uint8_t*>(p); }
 }  // namespace instinct
 #endif
+
+namespace instinct {
+// Bit i & 7 of a byte, by table: a variable shift is a loop on AVR.
+__attribute__((always_inline)) inline uint8_t bitOf(uint16_t i) {
+  static const uint8_t kBit[8] INSTINCT_FLASH = {1, 2, 4, 8, 16, 32, 64, 128};
+  return flashByte(kBit + (i & 7));
+}
+// The byte that holds bit i: 8-bit shifts spelled out, since promoted to
+// int -Os shifts in a loop.
+__attribute__((always_inline)) inline uint8_t byteOfBit(uint8_t i) {
+  return static_cast<uint8_t>(static_cast<uint8_t>(i >> 1) >> 2);
+}
+__attribute__((always_inline)) inline uint16_t byteOfBit(uint16_t i) { return static_cast<uint16_t>(i >> 3); }
+// The byte that holds nibble i.
+__attribute__((always_inline)) inline uint8_t byteOfNibble(uint8_t i) { return static_cast<uint8_t>(i >> 1); }
+__attribute__((always_inline)) inline uint16_t byteOfNibble(uint16_t i) { return static_cast<uint16_t>(i >> 1); }
+}  // namespace instinct

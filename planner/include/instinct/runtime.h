@@ -152,13 +152,13 @@ struct Runtime {
   // --- access --------------------------------------------------------------
   // Constant shifts, as in Engine::setCEState: a variable shift is a loop on AVR.
   uint8_t ceNibble(Id ce) const {
-    const uint8_t f = ceFlags[ce >> 1];
+    const uint8_t f = ceFlags[byteOfNibble(ce)];
     return static_cast<uint8_t>((ce & 1) ? f >> 4 : f & 0x0F);
   }
   CEState ceState(Id ce) const { return static_cast<CEState>(ceNibble(ce) & rtbits::kCEState); }
   bool ceLatched(Id ce) const { return ceNibble(ce) & rtbits::kCELatched; }
   DriveStatus driveStatus(Id d) const { return static_cast<DriveStatus>(drives[d].flags & rtbits::kDriveStatus); }
-  bool checkForCompleteOf(Id a) const { return (checkForComplete[a >> 3] >> (a & 7)) & 1; }
+  bool checkForCompleteOf(Id a) const { return checkForComplete[byteOfBit(a)] & bitOf(a); }
 
 #if INSTINCT_COUNTERS
   ElementCounters& counter(Kind k, Id i) { return kindCounters[kindIndex(k)][i]; }
