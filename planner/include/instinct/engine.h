@@ -428,9 +428,11 @@ template <class Id, class Mem>
 Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const {
   Id found = end;
   Id foundPriority = 0;
+  const CERec<Id>* rec = plan_.ce(end);  // walked down with i: no multiply per CE
   for (Id i = end; i > first;) {
     --i;
-    const Id p = cePriority(i);
+    --rec;
+    const Id p = static_cast<Id>(rd<Mem>(rec->priority));
     if (p < minPriority) continue;
     if (p == kMax) break;
     if (found != end && p != foundPriority) break;

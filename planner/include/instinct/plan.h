@@ -164,9 +164,14 @@ struct PlanView {
 
   // Children of competence c are CEs [firstCE(c), endCE(c)); likewise patterns.
   Id firstCE(Id c) const { return nodeFirst(static_cast<Wide<Id>>(n(Kind::ActionPattern)) + c); }
-  Id endCE(Id c) const { return nodeEnd(static_cast<Wide<Id>>(n(Kind::ActionPattern)) + c); }
+  // The kind is known here, so one test instead of nodeEnd's two.
+  Id endCE(Id c) const {
+    return static_cast<Wide<Id>>(c + 1u) < n(Kind::Competence)
+               ? nodeFirst(static_cast<Wide<Id>>(n(Kind::ActionPattern)) + c + 1u)
+               : n(Kind::CompetenceElement);
+  }
   Id firstAPE(Id p) const { return nodeFirst(p); }
-  Id endAPE(Id p) const { return nodeEnd(p); }
+  Id endAPE(Id p) const { return static_cast<Wide<Id>>(p + 1u) < n(Kind::ActionPattern) ? nodeFirst(p + 1u) : n(Kind::ActionPatternElement); }
 
   // A child handle names an Action, a Pattern or a Competence.
   Kind childKind(Id h) const {
