@@ -87,7 +87,7 @@ class Engine {
   Status leavePattern(Id p, Status r);
   Id enterCompetence(Id c);
   Status leaveCompetence(Id c, Status r);
-  Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const;
+  Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
   // Counters and events. They compile to nothing when switched off.
   __attribute__((always_inline)) void executed(Kind k, Id i) {
@@ -187,15 +187,16 @@ Status Engine<Id, Mem>::runPlan() {
 #endif
   if (rt_.orderDirty) sortDrives();
   const Id* order = rt_.order;
+  DriveRt<Id>* const states = rt_.drives;
   for (Id k = plan_.n(Kind::Drive); k; --k) {
     const Id d = *order++;
-    const Id handle = static_cast<Id>(d + 1);  // as rt_.running names it; Id-wide, not promoted
-    DriveRt<Id>& s = rt_.drives[d];
+    DriveRt<Id>& s = states[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const DriveRec<Id>* rec = plan_.drive(d);
     const DriveStatus status = static_cast<DriveStatus>(s.flags & rtbits::kDriveStatus);
     bool pass = true;
-    if (status != DriveStatus::Running) {
+    // With interval 0 the counter stays 0 and the gate always passes.
+    if (status != DriveStatus::Running && (s.flags & rtbits::kDriveHasInterval)) {
       pass = s.intervalCounter == 0;
       if (pass) s.intervalCounter = rd<Mem>(rec->interval);  // quirk: even if the releaser fails
     }
@@ -205,7 +206,8 @@ Status Engine<Id, Mem>::runPlan() {
       pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched, Kind::Drive, d);
     }
     if (pass) {
-      if (rt_.running && rt_.running != handle)
+      // rt_.running names the one RUNNING drive: this one if its status says so.
+      if (status != DriveStatus::Running && rt_.running)
         rt_.drives[rt_.running - 1].flags = static_cast<uint8_t>(
             (rt_.drives[rt_.running - 1].flags & ~rtbits::kDriveStatus) |
             static_cast<uint8_t>(DriveStatus::Interrupted));
@@ -213,9 +215,9 @@ Status Engine<Id, Mem>::runPlan() {
       if (statusOf(r) == IN_PROGRESS) {
         s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) |
                                        static_cast<uint8_t>(DriveStatus::Running));
-        rt_.running = handle;
+        rt_.running = static_cast<Id>(d + 1);
       } else {
-        s.flags = 0;  // NOT_RUNNING, unlatched
+        s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
         rt_.running = 0;
         if (statusOf(r) == SUCCESS && rd<Mem>(rec->rampInterval) != 0 &&
             s.runtimePriority != s.priority) {
@@ -225,8 +227,8 @@ Status Engine<Id, Mem>::runPlan() {
       }
       return r;
     }
-    s.flags = 0;  // NOT_RUNNING, unlatched
-    if (rt_.running == handle) rt_.running = 0;
+    s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
+    if (status == DriveStatus::Running) rt_.running = 0;
   }
   return FAIL;
 }
@@ -421,11 +423,12 @@ Status Engine<Id, Mem>::leavePattern(Id p, Status r) {
 }
 
 // Among CEs [first, end) that are NOT_TESTED (or NOT_RELEASED too), the one
-// with the lowest priority >= minPriority, first in plan order; never one of
-// priority MAX (quirk). The run is sorted highest priority first, so scan it
-// from the end and stop at the first group above a candidate's.
+// with the lowest priority >= minPriority (exactly minPriority if exact),
+// first in plan order; never one of priority MAX (quirk). The run is sorted
+// highest priority first, so scan it from the end and stop at the first
+// group above a candidate's (above minPriority's if exact).
 template <class Id, class Mem>
-Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo) const {
+Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const {
   Id found = end;
   Id foundPriority = 0;
   const CERec<Id>* rec = plan_.ce(end);  // walked down with i: no multiply per CE
@@ -434,7 +437,7 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
     --rec;
     const Id p = static_cast<Id>(rd<Mem>(rec->priority));
     if (p < minPriority) continue;
-    if (p == kMax) break;
+    if (p == kMax || (exact && p != minPriority)) break;
     if (found != end && p != foundPriority) break;
     const CEState st = ceState(i);
     if (st == CEState::NotTested || (notReleasedToo && st == CEState::NotReleased)) {
@@ -456,8 +459,9 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
   Id& current = rt_.competenceCurrent[c];
   Id ce = end;
   if (!current) {
-    // Entry: highest released CE, trying groups from the top.
-    clearCompetence(first, end);
+    // Entry: highest released CE, trying groups from the top. SPEC §7 sets
+    // every CE to NOT_TESTED first; they already are, as every way of
+    // clearing `current` clears them too.
     const CERec<Id>* rec = plan_.ce(first);
     for (Id i = first; i < end; ++i, ++rec) {
       if (rd<Mem>(rec->priority) == 0) break;  // quirk: priority 0 is never taken
@@ -470,23 +474,24 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
   } else {
     // Resume (Drive Execution Optimisation): keep the focus on `current`.
     ce = static_cast<Id>(current - 1);
-    const Id p = cePriority(ce);
     // The group of p is the run around ce: a competence's CEs are sorted
-    // highest priority first.
+    // highest priority first. Records walked by pointer.
+    const CERec<Id>* rec = plan_.ce(ce);
+    const Id p = static_cast<Id>(rd<Mem>(rec->priority));
     Id i = ce;
-    while (i > first && cePriority(static_cast<Id>(i - 1)) == p) --i;
-    for (; i < end && cePriority(i) == p; ++i)
+    for (; i > first && rd<Mem>(rec[-1].priority) == p; --rec) --i;
+    for (; i < end && rd<Mem>(rec->priority) == p; ++i, ++rec)
       if (ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
     for (;;) {
       const Id h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
-      const bool reflex = plan_.childKind(h) == Kind::ActionPattern &&
-                          rt_.patternCurrent[plan_.childIndex(h)] != 0;
+      // A running pattern below: the CE is not re-checked (SPEC §8).
+      const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
+      const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
       if (reflex || releases(ce)) break;
       setCEState(ce, CEState::NotReleased);
       Id next = end;
       if (orMode) {
-        next = findNextCE(first, end, p, false);
-        if (next != end && cePriority(next) != p) next = end;
+        next = findNextCE(first, end, p, false, true);
       }
       ce = next;
       if (ce == end) break;
@@ -528,7 +533,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
   switch (statusOf(r)) {
     case SUCCESS: {
       setCEState(ce, CEState::Succeeded);
-      const Id next = findNextCE(first, end, orMode ? p + 1u : p, true);
+      const Id next = findNextCE(first, end, orMode ? p + 1u : p, true, false);
       if (next != end) {
         current = static_cast<Id>(next + 1);
         r = withStatus(r, IN_PROGRESS);
@@ -542,8 +547,8 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
     default: {
       setCEState(ce, statusOf(r) == FAIL ? CEState::Failed : CEState::Errored);
       if (orMode) {
-        const Id next = findNextCE(first, end, p, true);
-        if (next != end && cePriority(next) == p) {
+        const Id next = findNextCE(first, end, p, true, true);
+        if (next != end) {
           current = static_cast<Id>(next + 1);
           r = IN_PROGRESS;  // quirk: bare, the data bits are dropped
         }

@@ -21,7 +21,7 @@ struct __attribute__((packed)) DriveRt {
   Id priority;         // settable by the host between cycles (SPEC §11)
   Id runtimePriority;  // ramped by processTimers (SPEC §9)
   Id rampCounter;
-  uint8_t flags;  // bits 0-1 DriveStatus, bit 2 releaser latched
+  uint8_t flags;  // bits 0-1 DriveStatus, bit 2 releaser latched, bit 3 interval != 0
 };
 
 struct __attribute__((packed)) ElementCounters {
@@ -32,6 +32,7 @@ struct __attribute__((packed)) ElementCounters {
 namespace rtbits {
 constexpr uint8_t kDriveStatus = 0x03;
 constexpr uint8_t kDriveLatched = 0x04;
+constexpr uint8_t kDriveHasInterval = 0x08;  // set at reset: the frequency gate is skipped without it
 constexpr uint8_t kCEState = 0x07;  // in a CE's nibble
 constexpr uint8_t kCELatched = 0x08;
 }  // namespace rtbits
@@ -139,6 +140,7 @@ struct Runtime {
     for (size_t i = 0, n = linkedBytes(plan.count); i < n; ++i) p[i] = 0;
     for (Id d = 0; d < plan.n(Kind::Drive); ++d) {
       drives[d].priority = drives[d].runtimePriority = static_cast<Id>(rd<Mem>(plan.drive(d)->priority));
+      if (rd<Mem>(plan.drive(d)->interval)) drives[d].flags = rtbits::kDriveHasInterval;
       order[d] = d;
     }
 #if INSTINCT_COUNTERS
