@@ -79,8 +79,10 @@ class Engine {
 
   void sortDrives();
   template <bool kDrive>
+  // latchByte: set latchBit when released, else clear failClear (the latch
+  // among them) and set failSet.
   __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit,
-                                                           Kind k, Id i);
+                                                           uint8_t failClear, uint8_t failSet, Kind k, Id i);
   Status execDrive(Id d);
   Status execAction(Id a);
   Id enterPattern(Id p);
@@ -152,7 +154,9 @@ class Engine {
     for (; f < last; ++f) *f = static_cast<uint8_t>(*f & ~(kLow | kHigh));
     if (f == last) *f = static_cast<uint8_t>(*f & ~((end & 1) ? kLow : (kLow | kHigh)));
   }
-  __attribute__((noinline)) bool releases(Id ce);  // the CE releaser, out of line: called from several places
+  // The CE's releaser; a CE it does not release is marked NOT_RELEASED.
+  // Out of line: called from several places.
+  __attribute__((noinline)) bool releases(Id ce);
 };
 
 // ---------------------------------------------------------------------------
@@ -203,7 +207,7 @@ Status Engine<Id, Mem>::runPlan() {
     if (pass) {
       driveStatus_ = status;
       const uint8_t* rel = rec->senseID.b;
-      pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched, Kind::Drive, d);
+      pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched, rtbits::kDriveLatched, 0, Kind::Drive, d);
     }
     if (pass) {
       // rt_.running names the one RUNNING drive: this one if its status says so.
@@ -281,11 +285,12 @@ inline bool belowRaised(int16_t v, int16_t t, H h) {
 // small. Emits the Sense event for element i of kind k.
 template <class Id, class Mem>
 template <bool kDrive>
-bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit, Kind k, Id i) {
+bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit, uint8_t failClear,
+                                     uint8_t failSet, Kind k, Id i) {
   const uint8_t cmp = Mem::u8(rel + sizeof(Id));
   if (cmp == CMP_TR || cmp == CMP_FL) {
     const bool tr = cmp == CMP_TR;
-    latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : (latchByte & ~latchBit));
+    latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : ((latchByte & ~failClear) | failSet));
     emitSense(k, i, rel, 0);
     return tr;
   }
@@ -310,16 +315,19 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint
     case CMP_LT: released = latched ? belowRaised(v, t, hysteresis()) : v < t; break;
     default: break;  // a bad comparator never releases
   }
-  latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : (latchByte & ~latchBit));
+  latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : ((latchByte & ~failClear) | failSet));
   emitSense(k, i, rel, v);
   return released;
 }
 
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce) {
-  constexpr uint8_t kLow = rtbits::kCELatched, kHigh = rtbits::kCELatched << 4;
-  return checkReleaser<false>(plan_.ce(ce)->senseID.b, rt_.ceFlags[byteOfNibble(ce)], (ce & 1) ? kHigh : kLow,
-                              Kind::CompetenceElement, ce);
+  // Not released: the nibble becomes NOT_RELEASED, unlatched.
+  constexpr uint8_t kNibble = rtbits::kCEState | rtbits::kCELatched, kNot = static_cast<uint8_t>(CEState::NotReleased);
+  const bool high = ce & 1;
+  return checkReleaser<false>(plan_.ce(ce)->senseID.b, rt_.ceFlags[byteOfNibble(ce)],
+                              high ? rtbits::kCELatched << 4 : rtbits::kCELatched, high ? kNibble << 4 : kNibble,
+                              high ? kNot << 4 : kNot, Kind::CompetenceElement, ce);
 }
 
 // One drive's subtree (SPEC §5-§8), walked without recursion: down through
@@ -469,7 +477,6 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
         ce = i;
         break;
       }
-      setCEState(i, CEState::NotReleased);
     }
   } else {
     // Resume (Drive Execution Optimisation): keep the focus on `current`.
@@ -488,7 +495,6 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
       const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
       const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
       if (reflex || releases(ce)) break;
-      setCEState(ce, CEState::NotReleased);
       Id next = end;
       if (orMode) {
         next = findNextCE(first, end, p, false, true);
