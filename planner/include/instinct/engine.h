@@ -94,7 +94,7 @@ class Engine {
   // Counters and events. They compile to nothing when switched off.
   __attribute__((always_inline)) void executed(Kind k, Id i) {
 #if INSTINCT_COUNTERS
-    ++rt_.counter(k, i).executions;
+    bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
 #endif
     emit(Event::Executed, k, i);
   }
@@ -102,7 +102,7 @@ class Engine {
   __attribute__((always_inline)) void finished(Kind k, Id i, Status r) {
     static const uint8_t kEventOf[4] = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
 #if INSTINCT_COUNTERS
-    if (statusOf(r) == SUCCESS) ++rt_.counter(k, i).successes;
+    if (statusOf(r) == SUCCESS) bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
 #endif
     emit(static_cast<Event>(kEventOf[statusOf(r)]), k, i);
   }

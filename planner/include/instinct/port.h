@@ -87,3 +87,19 @@ __attribute__((always_inline)) inline uint16_t byteOfBit(uint16_t i) { return st
 __attribute__((always_inline)) inline uint8_t byteOfNibble(uint8_t i) { return static_cast<uint8_t>(i >> 1); }
 __attribute__((always_inline)) inline uint16_t byteOfNibble(uint16_t i) { return static_cast<uint16_t>(i >> 1); }
 }  // namespace instinct
+
+namespace instinct {
+// ++ on the 16-bit counter at p (as laid out in memory), wrapping. On AVR a
+// byte at a time: the high byte is touched once in 256 counts, where a 16-bit
+// increment loads and stores both bytes every time.
+__attribute__((always_inline)) inline void bump16(uint8_t* p) {
+#if defined(__AVR__)
+  if (++p[0] == 0) ++p[1];  // little-endian
+#else
+  uint16_t v;
+  __builtin_memcpy(&v, p, sizeof v);
+  v = static_cast<uint16_t>(v + 1);
+  __builtin_memcpy(p, &v, sizeof v);
+#endif
+}
+}  // namespace instinct
