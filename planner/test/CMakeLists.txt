@@ -16,3 +16,18 @@ target_link_libraries(core_cxx14_check PRIVATE instinct_core)
 set_target_properties(core_cxx14_check PROPERTIES CXX_STANDARD 14)
 target_compile_options(core_cxx14_check PRIVATE -ffreestanding -fno-exceptions -fno-rtti -Wpedantic)
 instinct_warnings(core_cxx14_check)
+
+# And with each of its switches off (config.h), as the firmware may build it:
+# a switch combination that does not compile fails here, not on a robot.
+foreach(switches "INSTINCT_COUNTERS=0" "INSTINCT_MONITOR=0" "INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0")
+  string(REGEX REPLACE "INSTINCT_|=0" "" tag "${switches}")
+  string(REPLACE ";" "_" tag "${tag}")
+  string(TOLOWER "${tag}" tag)
+  add_library(core_cxx14_check_no_${tag} OBJECT cxx14_check.cc)
+  target_link_libraries(core_cxx14_check_no_${tag} PRIVATE instinct_core)
+  set_target_properties(core_cxx14_check_no_${tag} PROPERTIES CXX_STANDARD 14)
+  target_compile_definitions(core_cxx14_check_no_${tag} PRIVATE ${switches})
+  target_compile_options(core_cxx14_check_no_${tag} PRIVATE -ffreestanding -fno-exceptions -fno-rtti -Wpedantic)
+  instinct_warnings(core_cxx14_check_no_${tag})
+endforeach()
+

@@ -110,7 +110,7 @@ struct Runtime {
   }
   // Counters and monitor flags for capacities cap in buf (persistentBytes).
   void carvePersistent(const Counts<Id>& cap, uint8_t* buf) {
-    (void)buf;
+    (void)cap, (void)buf;  // both unused with counters and monitor compiled out
 #if INSTINCT_COUNTERS || INSTINCT_MONITOR
     G at = 0;
     for (uint8_t k = 0; k < kKinds; ++k) {
