@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   instinct::cli::addRun(app);
   instinct::cli::addInfo(app);
   instinct::cli::addBench(app);
+  instinct::cli::addCheck(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();
 }

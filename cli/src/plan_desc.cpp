@@ -108,7 +108,7 @@ bool hasErrors(const Diagnostics& d) {
 bool readFile(const std::string& path, std::string& text, Diagnostics& diags) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    diags.push_back({path, 0, 0, "cannot read the file", false});
+    diags.push_back({path, 0, 0, "cannot read the file", false, "E100"});
     return false;
   }
   std::ostringstream s;

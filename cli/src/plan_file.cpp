@@ -76,6 +76,48 @@ std::string kindWords(Kind k) {
   return p.substr(p.find(' ') + 1);
 }
 
+// The `instinct check` rule of each §12 problem (host/check.h).
+const char* problemRule(ProblemCode c) {
+  switch (c) {
+    case ProblemCode::NoDrive: return "E111";
+    case ProblemCode::MissingChild: return "E112";
+    case ProblemCode::WrongChildKind: return "E113";
+    case ProblemCode::MissingParent: return "E114";
+    case ProblemCode::WrongParentKind: return "E115";
+    case ProblemCode::EmptyCompetence: return "E116";
+    case ProblemCode::EmptyPattern: return "E117";
+    case ProblemCode::Cycle: return "E118";
+    case ProblemCode::TooDeep: return "E119";
+    case ProblemCode::BadImage: return "E110";
+  }
+  return "E110";
+}
+
+// The rule of a refused command line: a value too wide for the ID width has
+// its own (its fix is --ids 16).
+template <class Id>
+const char* refusalRule(const CommandResult& r, const std::string& line) {
+  switch (r.refusal) {
+    case Refusal::DuplicateId: return "E104";
+    case Refusal::NoRoom: return "E105";
+    case Refusal::OutOfRange: {
+      const auto w = commandWords(line);
+      Kind k;
+      if (w.size() > 1u + r.field && w[0].first == "A" && w[1].first.size() == 1 &&
+          kindOfLetter(w[1].first[0], k) && r.field > 0) {
+        const char type = fieldSpec(k)[r.field - 1];
+        const std::string token = w[1 + r.field].first;
+        const bool idWide = type == 'i' || type == 'p' || type == 'r' || type == 'n';
+        if (idWide && token.find_first_not_of("0123456789") == std::string::npos && token.size() < 10 &&
+            std::stoul(token) > IdTraits<Id>::kMax)
+          return "E103";
+      }
+      return "E102";
+    }
+    default: return "E101";
+  }
+}
+
 // One SPEC §12 problem as a diagnostic at the line (and the column of the
 // field) of the element at fault.
 void pushProblem(const PlanDesc& desc, const std::vector<std::string>& lines, const std::string& file,
@@ -115,7 +157,7 @@ void pushProblem(const PlanDesc& desc, const std::vector<std::string>& lines, co
         << INSTINCT_MAX_DEPTH << " (INSTINCT_MAX_DEPTH)";
       break;
   }
-  diags.push_back({file, lineNo, column, m.str(), false});
+  diags.push_back({file, lineNo, column, m.str(), false, problemRule(p.code)});
 }
 
 // Action Patterns, then Competences, in plan order, that reach themselves
@@ -263,7 +305,7 @@ bool loadNamesFile(const std::string& path, int idBits, Names& names, Diagnostic
     std::string error;
     int column = 0;
     if (!parseNamesLine(line, idBits, names, n, error, &column)) {
-      diags.push_back({path, n, column, error, false});
+      diags.push_back({path, n, column, error, false, "E106"});
       ok = false;
     }
   }
@@ -340,7 +382,7 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
       std::string error;
       int column = 0;
       if (!parseNamesLine(line, IdTraits<Id>::kBits, s.names, lineNo, error, &column))
-        diags.push_back({file, lineNo, column, error + (lenient ? " (line skipped)" : ""), lenient});
+        diags.push_back({file, lineNo, column, error + (lenient ? " (line skipped)" : ""), lenient, "E106"});
       continue;
     }
     if (r.ok()) r = executeCommand(*s.planner, pc, &out);
@@ -359,7 +401,8 @@ bool HostPlanner<Id>::loadText(const std::string& text, const std::string& file,
           msg += " (the R I on line " + std::to_string(reservedAt) + " reserved room for " +
                  std::to_string(+s.planner->capacity()[pc.kind]) + ")";
       }
-      diags.push_back({file, lineNo, r.column, msg + (lenient ? " (line skipped)" : ""), lenient});
+      diags.push_back({file, lineNo, r.column, msg + (lenient ? " (line skipped)" : ""), lenient,
+                       refusalRule<Id>(r, line)});
       continue;
     }
     if (pc.group == 'R') {

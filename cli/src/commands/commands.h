@@ -6,6 +6,7 @@ namespace instinct::cli {
 void addRun(CLI::App& app);
 void addInfo(CLI::App& app);
 void addBench(CLI::App& app);
+void addCheck(CLI::App& app);
 
 // The exit status the chosen subcommand set.
 int exitCode();
