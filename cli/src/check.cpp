@@ -21,7 +21,6 @@ const std::vector<CheckRule> kRules = {
     {"E104", "duplicate-id", Severity::Error, "Two elements have the same ID (SPEC §12)."},
     {"E105", "no-room", Severity::Error, "An element is added beyond the room that R I reserved (SPEC §11)."},
     {"E106", "bad-names-line", Severity::Error, "A PELEM, RACTION or RSENSE line is malformed (SPEC §11)."},
-    {"E110", "bad-image", Severity::Error, "A binary plan image is not valid."},
     {"E111", "no-drive", Severity::Error, "The plan has no drive (SPEC §12)."},
     {"E112", "missing-child", Severity::Error, "A child field names no element of the plan (SPEC §12)."},
     {"E113", "wrong-child-kind", Severity::Error,
@@ -639,7 +638,9 @@ class Analysis {
         std::vector<const ElementDesc*> by;
         for (const ElementDesc* r : refs)
           if (!w.alive.count(r->id())) by.push_back(r);
-        report("W210", e, -1, "it is reached only through " + list(by) + ", which never run", "see the findings on " + list(by));
+        report("W210", e, -1,
+               "it is reached only through " + list(by) + (by.size() == 1 ? ", which never runs" : ", which never run"),
+               "see the findings on " + list(by));
       }
     }
   }

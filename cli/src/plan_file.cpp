@@ -88,9 +88,9 @@ const char* problemRule(ProblemCode c) {
     case ProblemCode::EmptyPattern: return "E117";
     case ProblemCode::Cycle: return "E118";
     case ProblemCode::TooDeep: return "E119";
-    case ProblemCode::BadImage: return "E110";
+    case ProblemCode::BadImage: break;  // images only: never from a text plan
   }
-  return "E110";
+  return "E101";
 }
 
 // The rule of a refused command line: a value too wide for the ID width has
