@@ -48,6 +48,8 @@ struct PlanItem {
   bool loads = false, lenient = false;
   std::string loadError;
   json info;  // instinct info --format json
+  json check;  // instinct check --format json (null when it could not run)
+  std::vector<std::string> checkCommand;
   std::vector<AvrRun> avr;
   std::string avrSkipped;  // why there are no AVR runs
 
@@ -250,6 +252,28 @@ void loadInfo(Context& c, PlanItem& p) {
     }
     if (!lenient) p.loadError = firstLine(r.err);
   }
+}
+
+// `instinct check` as a user would run it: the plan's ID width, leniently
+// when it only loads so, with its names file (PLAN-Names.inst) when there is
+// one. Exit status 1 and 2 are findings, not failures.
+void checkPlan(Context& c, PlanItem& p) {
+  std::vector<std::string> cmd = {c.instinct, "check", p.file, "--format", "json", "--ids",
+                                  std::to_string(p.loads ? p.ids() : 16)};
+  if (p.lenient) cmd.push_back("--lenient");
+  fs::path names = fs::path(p.file).parent_path() / (fs::path(p.file).stem().string() + "-Names.inst");
+  if (fs::exists(fs::path(c.o.root) / names)) {
+    cmd.push_back("--names");
+    cmd.push_back(names.string());
+  }
+  p.checkCommand = cmd;
+  const ProcessResult r = runProcess(cmd);
+  try {
+    if (r.status <= 2) p.check = json::parse(r.out);
+  } catch (const json::exception&) {
+    p.check = nullptr;
+  }
+  if (p.check.is_null()) c.note(p.label + ": instinct check failed (" + firstLine(r.err) + ")");
 }
 
 // --- 2. measuring ---------------------------------------------------------------------
@@ -803,6 +827,35 @@ std::string markdown(Context& c, double seconds) {
     md << "Value / budget:\n\n" << g.str() << "\n";
   }
 
+  // instinct check on every plan.
+  md << "## Plan checks\n\n";
+  md << "`instinct check` on every plan (rules: `instinct check --rules`; a plan that does not load gets its errors "
+        "only). The plans in `plans/` are written to show one feature each, so their ties are on purpose.\n\n";
+  Table ck({"plan", "errors", "warnings", "rules"}, "lrrl");
+  for (const PlanItem& p : c.plans) {
+    if (p.check.is_null()) {
+      ck.row({p.label, "-", "-", "did not run"});
+      continue;
+    }
+    std::map<std::string, int> rules;
+    for (const json& f : p.check["findings"]) rules[f["rule"].get<std::string>() + " " + f["name"].get<std::string>()]++;
+    std::string list;
+    for (const auto& [rule, n] : rules) list += (list.empty() ? "" : ", ") + rule + (n > 1 ? " ×" + std::to_string(n) : "");
+    ck.row({p.label, n0(p.check["errors"].get<double>()), n0(p.check["warnings"].get<double>()),
+            list.empty() ? "none" : list});
+  }
+  md << ck.str() << "\n";
+  for (const PlanItem& p : c.plans) {
+    if (p.check.is_null() || p.check["findings"].empty()) continue;
+    md << "`" << commandLine(p.checkCommand) << "`:\n\n";
+    for (const json& f : p.check["findings"]) {
+      md << "- " << (f["line"].get<int>() ? "line " + std::to_string(f["line"].get<int>()) + ": " : "") << "**"
+         << f["rule"].get<std::string>() << "** " << f["severity"].get<std::string>() << ": "
+         << f["message"].get<std::string>() << "\n";
+    }
+    md << "\n";
+  }
+
   // Plans and scenarios.
   md << "## Plans and scenarios\n\n";
   Table ps({"plan", "file", "elements", "fits 8-bit IDs", "scenarios"}, "llrll");
@@ -858,6 +911,7 @@ json resultsJson(Context& c, double seconds) {
       pj["scenarios"].push_back(
           {{"file", p.scenarios[i]}, {"generated_by", p.generatedBy[i].empty() ? json(nullptr) : json(p.generatedBy[i])}});
     pj["info"] = p.info;
+    pj["check"] = p.check;
     pj["avr_skipped"] = p.avrSkipped.empty() ? json(nullptr) : json(p.avrSkipped);
     pj["avr"] = json::array();
     for (const AvrRun& r : p.avr)
@@ -942,6 +996,7 @@ int runReport(const ReportOptions& options) {
     c.progress.setTotal(c.plans.size());
     for (PlanItem& p : c.plans) {
       loadInfo(c, p);
+      checkPlan(c, p);
       if (p.loads && p.scenarios.empty()) generateScenario(c, p);
       c.progress.step("info " + p.label + (p.loads ? (p.lenient ? " (loads only leniently)" : "") : ": does not load"));
     }
