@@ -727,8 +727,103 @@ bool collectNames(const std::string& text, const std::string& file, int idBits, 
 }
 
 namespace {
+
+// The bounds of one element's subtree for one cycle (SPEC §5-§8).
+struct SubtreeBound {
+  size_t nesting = 0, reads = 0, actions = 0;
+};
+
+class BoundWalk {
+ public:
+  explicit BoundWalk(const PlanDesc& plan) {
+    for (const ElementDesc& e : plan.elements) {
+      byId_[e.id()] = &e;
+      if (e.kind == Kind::CompetenceElement) ces_[static_cast<uint32_t>(e[ce_field::parent])].push_back(&e);
+      if (e.kind == Kind::ActionPatternElement) apes_[static_cast<uint32_t>(e[ape_field::parent])].push_back(&e);
+    }
+    for (auto& [c, v] : ces_)
+      std::stable_sort(v.begin(), v.end(), [](const ElementDesc* a, const ElementDesc* b) {
+        return (*a)[ce_field::priority] > (*b)[ce_field::priority];
+      });
+  }
+  // Memoised: a shared subtree is walked once (the plan is acyclic).
+  SubtreeBound of(uint32_t id) {
+    auto m = memo_.find(id);
+    if (m != memo_.end()) return m->second;
+    SubtreeBound b;
+    const ElementDesc& e = *byId_.at(id);
+    if (e.kind == Kind::Action) {
+      b.actions = 1;
+    } else if (e.kind == Kind::ActionPattern) {
+      // One APE a cycle, and no releaser.
+      for (const ElementDesc* a : apes_[id]) max(b, of(static_cast<uint32_t>((*a)[ape_field::child])));
+      b.nesting += 1;
+    } else {
+      // Entry tries CEs highest first until one releases; resume tries the
+      // current CE's priority group. Either way the CE that runs comes after
+      // every CE tried, and nothing after it reads a sense.
+      const auto& v = ces_[id];
+      size_t tried = 0;
+      for (size_t i = 0; i < v.size(); ++i) {
+        if ((*v[i])[ce_field::priority] == 0) break;  // entry never takes these
+        tried += reads(*v[i]);
+        SubtreeBound k = of(static_cast<uint32_t>((*v[i])[ce_field::child]));
+        k.reads += tried;
+        max(b, k);
+      }
+      for (size_t i = 0; i < v.size();) {
+        size_t j = i, group = 0;
+        while (j < v.size() && (*v[j])[ce_field::priority] == (*v[i])[ce_field::priority]) group += reads(*v[j++]);
+        for (size_t k = i; k < j; ++k) {
+          SubtreeBound x = of(static_cast<uint32_t>((*v[k])[ce_field::child]));
+          x.reads += group;
+          max(b, x);
+        }
+        i = j;
+      }
+      b.nesting += 1;
+    }
+    return memo_[id] = b;
+  }
+  static size_t reads(const ElementDesc& e) {
+    const int cmp = e[e.kind == Kind::Drive ? static_cast<int>(drive_field::comparator) : static_cast<int>(ce_field::comparator)];
+    return cmp == CMP_TR || cmp == CMP_FL ? 0 : 1;
+  }
+
+ private:
+  static void max(SubtreeBound& a, const SubtreeBound& b) {
+    a.nesting = std::max(a.nesting, b.nesting);
+    a.reads = std::max(a.reads, b.reads);
+    a.actions = std::max(a.actions, b.actions);
+  }
+  std::map<uint32_t, const ElementDesc*> byId_;
+  std::map<uint32_t, std::vector<const ElementDesc*>> ces_, apes_;
+  std::map<uint32_t, SubtreeBound> memo_;
+};
+
+}  // namespace
+
+PlanBounds planBounds(const PlanDesc& plan) {
+  BoundWalk w(plan);
+  PlanBounds b;
+  b.known = true;
+  size_t driveReads = 0, subtreeReads = 0;
+  for (const ElementDesc* d : plan.ofKind(Kind::Drive)) {
+    // Any drive may be checked before the one that runs: runtime priorities
+    // move with ramping and with the host.
+    driveReads += BoundWalk::reads(*d);
+    const SubtreeBound s = w.of(static_cast<uint32_t>((*d)[drive_field::child]));
+    b.nesting = std::max(b.nesting, s.nesting);
+    subtreeReads = std::max(subtreeReads, s.reads);
+    b.actionCalls = std::max(b.actionCalls, s.actions);
+  }
+  b.senseReads = driveReads + subtreeReads;
+  return b;
+}
+
+namespace {
 template <class Id>
-std::vector<Finding> checkWith(const CheckRequest& rq) {
+std::vector<Finding> checkWith(const CheckRequest& rq, PlanBounds* bounds) {
   Diagnostics diags;
   HostPlanner<Id> planner;
   const bool loaded = planner.loadText(rq.planText, rq.planFile, rq.lenient, diags);
@@ -747,12 +842,14 @@ std::vector<Finding> checkWith(const CheckRequest& rq) {
   if (!loaded) return out;  // the analysis needs a well-formed plan
   in.plan = &planner.desc();
   for (Finding& f : analysePlan(in)) out.push_back(std::move(f));
+  if (bounds) *bounds = planBounds(planner.desc());
   return out;
 }
 }  // namespace
 
-std::vector<Finding> checkPlan(const CheckRequest& rq) {
-  return rq.idBits == 16 ? checkWith<uint16_t>(rq) : checkWith<uint8_t>(rq);
+std::vector<Finding> checkPlan(const CheckRequest& rq, PlanBounds* bounds) {
+  if (bounds) *bounds = PlanBounds();
+  return rq.idBits == 16 ? checkWith<uint16_t>(rq, bounds) : checkWith<uint8_t>(rq, bounds);
 }
 
 int checkExitStatus(const std::vector<Finding>& findings, bool strict) {

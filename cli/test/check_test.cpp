@@ -453,6 +453,9 @@ TEST(CheckTool, JsonAndSarif) {
   EXPECT_EQ(doc["findings"][0]["element"], 2);
   EXPECT_EQ(doc["warnings"], 1);
   EXPECT_EQ(doc["exit_status"], 0);
+  EXPECT_EQ(doc["bounds"]["sense_reads"], 0);  // the drive's releaser is TR
+  EXPECT_EQ(doc["bounds"]["action_calls"], 1);
+  EXPECT_EQ(doc["bounds"]["nesting"], 0);
   const auto s = tool("--format sarif --strict " + test::shellQuote(warn));
   EXPECT_EQ(s.status, 1);
   const auto sarif = nlohmann::json::parse(s.out);

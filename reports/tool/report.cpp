@@ -830,19 +830,23 @@ std::string markdown(Context& c, double seconds) {
   // instinct check on every plan.
   md << "## Plan checks\n\n";
   md << "`instinct check` on every plan (rules: `instinct check --rules`; a plan that does not load gets its errors "
-        "only). The plans in `plans/` are written to show one feature each, so their ties are on purpose.\n\n";
-  Table ck({"plan", "errors", "warnings", "rules"}, "lrrl");
+        "only). The plans in `plans/` are written to show one feature each, so their ties are on purpose. The bounds "
+        "hold in any world, per plan cycle: competences and patterns nested on the path that runs, sense reads, action "
+        "calls (cli/test/check_bounds_test.cpp holds the core to them under random worlds).\n\n";
+  Table ck({"plan", "errors", "warnings", "rules", "nesting", "sense reads", "action calls"}, "lrrlrrr");
   for (const PlanItem& p : c.plans) {
     if (p.check.is_null()) {
-      ck.row({p.label, "-", "-", "did not run"});
+      ck.row({p.label, "-", "-", "did not run", "-", "-", "-"});
       continue;
     }
+    const json& b = p.check["bounds"];
+    auto bound = [&](const char* k) { return b.is_object() ? n0(b[k].get<double>()) : std::string("-"); };
     std::map<std::string, int> rules;
     for (const json& f : p.check["findings"]) rules[f["rule"].get<std::string>() + " " + f["name"].get<std::string>()]++;
     std::string list;
     for (const auto& [rule, n] : rules) list += (list.empty() ? "" : ", ") + rule + (n > 1 ? " ×" + std::to_string(n) : "");
     ck.row({p.label, n0(p.check["errors"].get<double>()), n0(p.check["warnings"].get<double>()),
-            list.empty() ? "none" : list});
+            list.empty() ? "none" : list, bound("nesting"), bound("sense_reads"), bound("action_calls")});
   }
   md << ck.str() << "\n";
   for (const PlanItem& p : c.plans) {

@@ -22,7 +22,7 @@ struct CheckOptions {
 
 const char* severityWord(host::Severity s) { return s == host::Severity::Error ? "error" : "warning"; }
 
-std::vector<host::Finding> findings(const CheckOptions& o) {
+std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bounds) {
   host::Diagnostics diags;
   host::CheckRequest rq;
   rq.planFile = o.plan;
@@ -33,10 +33,10 @@ std::vector<host::Finding> findings(const CheckOptions& o) {
     if (!host::readFile(o.names, rq.namesText, diags)) return host::findingsOf(diags);
     rq.namesFile = o.names;
   }
-  return host::checkPlan(rq);
+  return host::checkPlan(rq, &bounds);
 }
 
-void printText(const std::vector<host::Finding>& fs) {
+void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b) {
   size_t errors = 0, warnings = 0;
   for (const host::Finding& f : fs) {
     const host::CheckRule* rule = host::findCheckRule(f.rule);
@@ -51,6 +51,15 @@ void printText(const std::vector<host::Finding>& fs) {
   }
   std::cout << errors << " error" << (errors == 1 ? "" : "s") << ", " << warnings << " warning"
             << (warnings == 1 ? "" : "s") << "\n";
+  if (b.known)
+    std::cout << "bounds per plan cycle, any world: " << b.nesting << " nested competences and patterns, "
+              << b.senseReads << " sense reads, " << b.actionCalls << " action call" << (b.actionCalls == 1 ? "" : "s")
+              << "\n";
+}
+
+nlohmann::ordered_json boundsJson(const host::PlanBounds& b) {
+  if (!b.known) return nullptr;
+  return {{"nesting", b.nesting}, {"sense_reads", b.senseReads}, {"action_calls", b.actionCalls}};
 }
 
 nlohmann::ordered_json findingJson(const host::Finding& f) {
@@ -69,7 +78,7 @@ nlohmann::ordered_json findingJson(const host::Finding& f) {
   return j;
 }
 
-void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, int status) {
+void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b, int status) {
   nlohmann::ordered_json j;
   j["plan"] = o.plan;
   j["names"] = o.names.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.names);
@@ -82,6 +91,7 @@ void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, int 
   }
   j["errors"] = errors;
   j["warnings"] = warnings;
+  j["bounds"] = boundsJson(b);
   j["exit_status"] = status;
   std::cout << j.dump(2) << "\n";
 }
@@ -125,14 +135,15 @@ void printRules() {
 }
 
 int check(const CheckOptions& o) {
-  const std::vector<host::Finding> fs = findings(o);
+  host::PlanBounds bounds;
+  const std::vector<host::Finding> fs = findings(o, bounds);
   const int status = host::checkExitStatus(fs, o.strict);
   if (o.format == "json")
-    printJson(o, fs, status);
+    printJson(o, fs, bounds, status);
   else if (o.format == "sarif")
     printSarif(fs);
   else
-    printText(fs);
+    printText(fs, bounds);
   return status;
 }
 

@@ -69,6 +69,17 @@ std::vector<Finding> findingsOf(const Diagnostics& diags);
 bool collectNames(const std::string& text, const std::string& file, int idBits, std::vector<NameEntry>& out,
                   Diagnostics& diags);
 
+// Part 3, the bounds a plan's own structure gives, for any world: in one
+// plan cycle, the most competences and patterns nested on the path that
+// runs, the most sense reads and the most action calls.
+struct PlanBounds {
+  bool known = false;      // false: the plan is not well formed
+  size_t nesting = 0;      // competences and action patterns on one path below a drive
+  size_t senseReads = 0;   // every drive's releaser, then the worst path through one drive's subtree
+  size_t actionCalls = 0;  // 1 when any action is reachable: a cycle runs at most one
+};
+PlanBounds planBounds(const PlanDesc& plan);
+
 // What `instinct check` reads: the plan's text and, optionally, a names
 // file's.
 struct CheckRequest {
@@ -80,8 +91,9 @@ struct CheckRequest {
 };
 
 // Parts 1 and 2: the load's errors (and, with lenient, its skipped lines),
-// then, when the plan is well formed, analysePlan's warnings.
-std::vector<Finding> checkPlan(const CheckRequest& request);
+// then, when the plan is well formed, analysePlan's warnings (and, given
+// bounds, its planBounds).
+std::vector<Finding> checkPlan(const CheckRequest& request, PlanBounds* bounds = nullptr);
 
 // The exit status of `instinct check`: 2 with an error, 1 with a warning
 // under strict, else 0.
