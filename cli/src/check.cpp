@@ -175,19 +175,15 @@ std::string keyOf(uint32_t id, const Conditions& c) {
   return o.str();
 }
 
-class Analysis {
- public:
-  explicit Analysis(const CheckInput& in) : in_(in), plan_(*in.plan) {
-    maxValue_ = plan_.maxId();
-    for (const ElementDesc& e : plan_.elements) byId_[e.id()] = &e;
-    for (const NameEntry& n : in.names) {
-      if (n.table == NameEntry::Element) names_.elements.emplace(n.id, n.name);
-      if (n.table == NameEntry::Action) names_.actions.emplace(n.id, n.name);
-      if (n.table == NameEntry::Sense) names_.senses.emplace(n.id, n.name);
-    }
-    // Children in the order the core keeps them: CEs highest priority first,
-    // APEs lowest order first, plan order on a tie (a stable sort).
-    for (const ElementDesc& e : plan_.elements) {
+// Elements by ID, and each competence's CEs and pattern's APEs in the order
+// the core keeps them: CEs highest priority first, APEs lowest order first,
+// plan order on a tie (a stable sort).
+struct PlanIndex {
+  std::map<uint32_t, const ElementDesc*> byId_;
+  std::map<uint32_t, std::vector<const ElementDesc*>> ces_, apes_;
+  explicit PlanIndex(const PlanDesc& plan) {
+    for (const ElementDesc& e : plan.elements) {
+      byId_[e.id()] = &e;
       if (e.kind == Kind::CompetenceElement) ces_[static_cast<uint32_t>(e[ce_field::parent])].push_back(&e);
       if (e.kind == Kind::ActionPatternElement) apes_[static_cast<uint32_t>(e[ape_field::parent])].push_back(&e);
     }
@@ -199,6 +195,18 @@ class Analysis {
       std::stable_sort(v.begin(), v.end(), [](const ElementDesc* a, const ElementDesc* b) {
         return (*a)[ape_field::order] < (*b)[ape_field::order];
       });
+  }
+};
+
+class Analysis : PlanIndex {
+ public:
+  explicit Analysis(const CheckInput& in) : PlanIndex(*in.plan), in_(in), plan_(*in.plan) {
+    maxValue_ = plan_.maxId();
+    for (const NameEntry& n : in.names) {
+      if (n.table == NameEntry::Element) names_.elements.emplace(n.id, n.name);
+      if (n.table == NameEntry::Action) names_.actions.emplace(n.id, n.name);
+      if (n.table == NameEntry::Sense) names_.senses.emplace(n.id, n.name);
+    }
   }
 
   std::vector<Finding> run() {
@@ -218,8 +226,6 @@ class Analysis {
   const PlanDesc& plan_;
   uint32_t maxValue_ = 255;
   Names names_;
-  std::map<uint32_t, const ElementDesc*> byId_;
-  std::map<uint32_t, std::vector<const ElementDesc*>> ces_, apes_;
   std::vector<Finding> out_;
   std::set<uint32_t> explained_;  // never run, for a reason a rule of its own gives
 
@@ -733,19 +739,9 @@ struct SubtreeBound {
   size_t nesting = 0, reads = 0, actions = 0;
 };
 
-class BoundWalk {
+class BoundWalk : PlanIndex {
  public:
-  explicit BoundWalk(const PlanDesc& plan) {
-    for (const ElementDesc& e : plan.elements) {
-      byId_[e.id()] = &e;
-      if (e.kind == Kind::CompetenceElement) ces_[static_cast<uint32_t>(e[ce_field::parent])].push_back(&e);
-      if (e.kind == Kind::ActionPatternElement) apes_[static_cast<uint32_t>(e[ape_field::parent])].push_back(&e);
-    }
-    for (auto& [c, v] : ces_)
-      std::stable_sort(v.begin(), v.end(), [](const ElementDesc* a, const ElementDesc* b) {
-        return (*a)[ce_field::priority] > (*b)[ce_field::priority];
-      });
-  }
+  explicit BoundWalk(const PlanDesc& plan) : PlanIndex(plan) {}
   // Memoised: a shared subtree is walked once (the plan is acyclic).
   SubtreeBound of(uint32_t id) {
     auto m = memo_.find(id);
@@ -796,8 +792,6 @@ class BoundWalk {
     a.reads = std::max(a.reads, b.reads);
     a.actions = std::max(a.actions, b.actions);
   }
-  std::map<uint32_t, const ElementDesc*> byId_;
-  std::map<uint32_t, std::vector<const ElementDesc*>> ces_, apes_;
   std::map<uint32_t, SubtreeBound> memo_;
 };
 
