@@ -113,7 +113,7 @@ void printSarif(const std::vector<host::Finding>& fs) {
     if (!region.empty()) location["physicalLocation"]["region"] = region;
     nlohmann::ordered_json r = {{"ruleId", f.rule},
                                 {"level", severityWord(f.severity)},
-                                {"message", {{"text", f.message + (f.fix.empty() ? "" : " Fix: " + f.fix + ".")}}},
+                                {"message", {{"text", f.message + "." + (f.fix.empty() ? "" : " Fix: " + f.fix + ".")}}},
                                 {"locations", nlohmann::ordered_json::array({location})}};
     if (f.element)
       r["logicalLocations"] = nlohmann::ordered_json::array(
