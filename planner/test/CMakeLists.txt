@@ -10,24 +10,19 @@ target_compile_definitions(core_tests PRIVATE INSTINCT_SHARED_PLANS="${INSTINCT_
 instinct_warnings(core_tests)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
-# The core must build as freestanding C++14 too (what avr-g++ 5.4 gets).
-add_library(core_cxx14_check OBJECT cxx14_check.cc)
-target_link_libraries(core_cxx14_check PRIVATE instinct_core)
-set_target_properties(core_cxx14_check PROPERTIES CXX_STANDARD 14)
-target_compile_options(core_cxx14_check PRIVATE -ffreestanding -fno-exceptions -fno-rtti -Wpedantic)
-instinct_warnings(core_cxx14_check)
-
-# And with each of its switches off (config.h), as the firmware may build it:
-# a switch combination that does not compile fails here, not on a robot.
-foreach(switches "INSTINCT_COUNTERS=0" "INSTINCT_MONITOR=0" "INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0")
-  string(REGEX REPLACE "INSTINCT_|=0" "" tag "${switches}")
-  string(REPLACE ";" "_" tag "${tag}")
-  string(TOLOWER "${tag}" tag)
-  add_library(core_cxx14_check_no_${tag} OBJECT cxx14_check.cc)
-  target_link_libraries(core_cxx14_check_no_${tag} PRIVATE instinct_core)
-  set_target_properties(core_cxx14_check_no_${tag} PROPERTIES CXX_STANDARD 14)
-  target_compile_definitions(core_cxx14_check_no_${tag} PRIVATE ${switches})
-  target_compile_options(core_cxx14_check_no_${tag} PRIVATE -ffreestanding -fno-exceptions -fno-rtti -Wpedantic)
-  instinct_warnings(core_cxx14_check_no_${tag})
-endforeach()
-
+# The core must build as freestanding C++14 too (what avr-g++ 5.4 gets), as
+# it is and with each of its switches off (config.h), as the firmware may
+# build it: a switch combination that does not compile fails here, not on a
+# robot.
+function(core_cxx14_check name)
+  add_library(${name} OBJECT cxx14_check.cc)
+  target_link_libraries(${name} PRIVATE instinct_core)
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 14)
+  target_compile_definitions(${name} PRIVATE ${ARGN})
+  target_compile_options(${name} PRIVATE -ffreestanding -fno-exceptions -fno-rtti -Wpedantic)
+  instinct_warnings(${name})
+endfunction()
+core_cxx14_check(core_cxx14_check)
+core_cxx14_check(core_cxx14_check_no_counters INSTINCT_COUNTERS=0)
+core_cxx14_check(core_cxx14_check_no_monitor INSTINCT_MONITOR=0)
+core_cxx14_check(core_cxx14_check_no_counters_monitor INSTINCT_COUNTERS=0 INSTINCT_MONITOR=0)

@@ -144,8 +144,8 @@ class Engine {
   // at a time, and a nibble at an odd first or an odd end.
   void clearCompetence(Id first, Id end) {
     if (first >= end) return;
-    uint8_t* f = rt_.ceFlags + (first >> 1);
-    uint8_t* const last = rt_.ceFlags + ((end - 1) >> 1);
+    uint8_t* f = rt_.ceFlags + byteOfNibble(first);
+    uint8_t* const last = rt_.ceFlags + byteOfNibble(static_cast<Id>(end - 1));
     constexpr uint8_t kLow = rtbits::kCEState, kHigh = rtbits::kCEState << 4;
     if (first & 1) {
       *f = static_cast<uint8_t>(*f & ~kHigh);
@@ -211,10 +211,10 @@ Status Engine<Id, Mem>::runPlan() {
     }
     if (pass) {
       // rt_.running names the one RUNNING drive: this one if its status says so.
-      if (status != DriveStatus::Running && rt_.running)
-        rt_.drives[rt_.running - 1].flags = static_cast<uint8_t>(
-            (rt_.drives[rt_.running - 1].flags & ~rtbits::kDriveStatus) |
-            static_cast<uint8_t>(DriveStatus::Interrupted));
+      if (status != DriveStatus::Running && rt_.running) {
+        uint8_t& f = states[rt_.running - 1].flags;
+        f = static_cast<uint8_t>((f & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Interrupted));
+      }
       const Status r = execDrive(d);
       if (statusOf(r) == IN_PROGRESS) {
         s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) |

@@ -86,9 +86,7 @@ __attribute__((always_inline)) inline uint16_t byteOfBit(uint16_t i) { return st
 // The byte that holds nibble i.
 __attribute__((always_inline)) inline uint8_t byteOfNibble(uint8_t i) { return static_cast<uint8_t>(i >> 1); }
 __attribute__((always_inline)) inline uint16_t byteOfNibble(uint16_t i) { return static_cast<uint16_t>(i >> 1); }
-}  // namespace instinct
 
-namespace instinct {
 // ++ on the 16-bit counter at p (as laid out in memory), wrapping. On AVR a
 // byte at a time: the high byte is touched once in 256 counts, where a 16-bit
 // increment loads and stores both bytes every time.
