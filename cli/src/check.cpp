@@ -145,9 +145,14 @@ struct Releaser {
   }
 };
 
+// Where a drive's or a CE's releaser starts among its fields: senseID, then
+// comparator, senseValue, hysteresis, flexHysteresis.
+int releaserField(Kind k) {
+  return k == Kind::Drive ? static_cast<int>(drive_field::senseID) : static_cast<int>(ce_field::senseID);
+}
+
 Releaser releaserOf(const ElementDesc& e) {
-  const bool d = e.kind == Kind::Drive;
-  const int base = d ? static_cast<int>(drive_field::senseID) : static_cast<int>(ce_field::senseID);
+  const int base = releaserField(e.kind);
   Releaser r;
   r.sense = static_cast<uint32_t>(e[base]);
   r.comparator = e[base + 1];
@@ -197,6 +202,17 @@ struct PlanIndex {
       });
   }
 };
+
+// A sorted child list cut into runs of equal `field` (priority or order):
+// the priority groups of a competence, the steps of equal order of a pattern.
+std::vector<std::vector<const ElementDesc*>> runsOf(const std::vector<const ElementDesc*>& v, int field) {
+  std::vector<std::vector<const ElementDesc*>> runs;
+  for (const ElementDesc* e : v) {
+    if (runs.empty() || (*runs.back().front())[field] != (*e)[field]) runs.emplace_back();
+    runs.back().push_back(e);
+  }
+  return runs;
+}
 
 class Analysis : PlanIndex {
  public:
@@ -266,40 +282,26 @@ class Analysis : PlanIndex {
 
   // The 1-based column of field f of the element's command, 0 if unknown.
   int columnOf(const ElementDesc& e, int f) const {
-    if (e.line < 1 || static_cast<size_t>(e.line) > in_.planLines.size()) return 0;
-    const std::string& line = in_.planLines[static_cast<size_t>(e.line - 1)];
-    int word = 0;
-    bool plan = false;
-    for (size_t i = 0; i < line.size();) {
-      if (line[i] == ' ' || line[i] == '\t' || line[i] == '\r') {
-        ++i;
-        continue;
-      }
-      if (line.compare(i, 2, "//") == 0) break;
-      const size_t start = i;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-      if (word == 0 && line.compare(start, i - start, "PLAN") == 0 && !plan) {
-        plan = true;
-        continue;
-      }
-      if (word == f + 2) return static_cast<int>(start + 1);
-      ++word;
-    }
-    return 0;
+    if (f < 0 || e.line < 1 || static_cast<size_t>(e.line) > in_.planLines.size()) return 0;
+    return commandFieldColumn(in_.planLines[static_cast<size_t>(e.line - 1)], static_cast<size_t>(f));
   }
 
   void report(const char* rule, const ElementDesc& e, int field, std::string message, std::string fix) {
+    Finding& f = add(rule, in_.planFile, e.line, label(e) + ": " + message, std::move(fix));
+    f.column = columnOf(e, field);
+    f.element = e.id();
+    f.elementName = nameOf(e);
+  }
+  Finding& add(const char* rule, const std::string& file, int line, std::string message, std::string fix) {
     Finding f;
     f.rule = rule;
     f.severity = findCheckRule(rule)->severity;
-    f.file = in_.planFile;
-    f.line = e.line;
-    f.column = field >= 0 ? columnOf(e, field) : 0;
-    f.element = e.id();
-    f.elementName = nameOf(e);
-    f.message = label(e) + ": " + message;
+    f.file = file;
+    f.line = line;
+    f.message = std::move(message);
     f.fix = std::move(fix);
     out_.push_back(std::move(f));
+    return out_.back();
   }
 
   // --- part 2 rules --------------------------------------------------------
@@ -350,7 +352,7 @@ class Analysis : PlanIndex {
       }
       if (e.kind == Kind::Drive || e.kind == Kind::CompetenceElement) {
         const Releaser r = releaserOf(e);
-        const int cmpField = e.kind == Kind::Drive ? static_cast<int>(drive_field::comparator) : static_cast<int>(ce_field::comparator);
+        const int cmpField = releaserField(e.kind) + 1;
         if (r.neverReleases()) {
           report("W211", e, cmpField,
                  r.comparator == CMP_FL ? std::string("its releaser is FL: it never releases, so the element never runs")
@@ -371,7 +373,7 @@ class Analysis : PlanIndex {
     for (const ElementDesc& e : plan_.elements) {
       if (e.kind == Kind::Drive || e.kind == Kind::CompetenceElement) {
         const Releaser r = releaserOf(e);
-        const int hField = e.kind == Kind::Drive ? static_cast<int>(drive_field::hysteresis) : static_cast<int>(ce_field::hysteresis);
+        const int hField = releaserField(e.kind) + 3;
         const bool band = r.comparator == CMP_GT || r.comparator == CMP_LT;
         if (!band && !r.neverReleases() && (r.hysteresis || r.flex)) {
           static const char* kCmp[] = {"EQ", "NE", "GT", "LT", "TR", "FL"};
@@ -417,32 +419,25 @@ class Analysis : PlanIndex {
     for (const auto& [c, v] : ces_) {
       const ElementDesc* comp = byId_.count(c) ? byId_.at(c) : nullptr;
       const bool orMode = comp && comp->kind == Kind::Competence && (*comp)[competence_field::useOR] != 0;
-      for (size_t i = 0; i < v.size();) {
-        size_t j = i;
-        while (j < v.size() && (*v[j])[ce_field::priority] == (*v[i])[ce_field::priority]) ++j;
-        const std::vector<const ElementDesc*> group(v.begin() + static_cast<long>(i), v.begin() + static_cast<long>(j));
-        if (group.size() > 1 && (*v[i])[ce_field::priority] > 0)
+      for (const auto& group : runsOf(v, ce_field::priority)) {
+        const int32_t priority = (*group[0])[ce_field::priority];
+        if (group.size() > 1 && priority > 0)
           report("W241", *group[1], ce_field::priority,
                  list(group) + " of " + (comp ? label(*comp) : std::to_string(c)) + " have priority " +
-                     std::to_string((*v[i])[ce_field::priority]) + ": plan order tries " + label(*group[0]) +
-                     " first" +
+                     std::to_string(priority) + ": plan order tries " + label(*group[0]) + " first" +
                      (orMode ? std::string(" (OR: the others only when it is not released or fails)")
                              : std::string(" (AND: each must succeed, in this order)")),
                  "give them different priorities if the order matters");
-        i = j;
       }
     }
     for (const auto& [p, v] : apes_)
-      for (size_t i = 0; i < v.size();) {
-        size_t j = i;
-        while (j < v.size() && (*v[j])[ape_field::order] == (*v[i])[ape_field::order]) ++j;
-        const std::vector<const ElementDesc*> group(v.begin() + static_cast<long>(i), v.begin() + static_cast<long>(j));
-        if (group.size() > 1 && static_cast<uint32_t>((*v[i])[ape_field::order]) != maxValue_)
+      for (const auto& group : runsOf(v, ape_field::order)) {
+        const int32_t order = (*group[0])[ape_field::order];
+        if (group.size() > 1 && static_cast<uint32_t>(order) != maxValue_)
           report("W242", *group[1], ape_field::order,
-                 list(group) + " of " + label(p) + " have order " + std::to_string((*v[i])[ape_field::order]) +
+                 list(group) + " of " + label(p) + " have order " + std::to_string(order) +
                      ": plan order runs them in this order",
                  "give them different orders if the order matters");
-        i = j;
       }
   }
 
@@ -452,16 +447,9 @@ class Analysis : PlanIndex {
     std::map<std::pair<int, uint32_t>, const NameEntry*> byIdName;
     for (const NameEntry& n : in_.names) {
       auto at = [&](const char* rule, std::string message, std::string fix, uint32_t element) {
-        Finding f;
-        f.rule = rule;
-        f.severity = Severity::Warning;
-        f.file = n.file;
-        f.line = n.line;
+        Finding& f = add(rule, n.file, n.line, std::move(message), std::move(fix));
         f.element = element;
         f.elementName = n.name;
-        f.message = std::move(message);
-        f.fix = std::move(fix);
-        out_.push_back(std::move(f));
       };
       static const char* kTag[] = {"PELEM", "RACTION", "RSENSE"};
       const std::string given = std::string(kTag[n.table]) + " " + n.name + "=" + std::to_string(n.id);
@@ -498,7 +486,6 @@ class Analysis : PlanIndex {
     size_t limit = 0, visits = 0;
     bool incomplete = false;
     std::set<uint32_t> alive;       // some path runs it
-    std::set<uint32_t> considered;  // CEs whose competence some consistent path enters
     std::set<std::string> seen;
     std::map<uint32_t, std::pair<Conditions, ValueSet>> conflict;  // CE -> one contradicting path
   };
@@ -525,7 +512,6 @@ class Analysis : PlanIndex {
         if ((*ce)[ce_field::priority] == 0) continue;
         const Releaser r = releaserOf(*ce);
         if (r.neverReleases()) continue;
-        w.considered.insert(ce->id());
         const uint32_t child = static_cast<uint32_t>((*ce)[ce_field::child]);
         const bool childIsPattern = byId_.count(child) && byId_.at(child)->kind == Kind::ActionPattern;
         Conditions below = c;
@@ -604,14 +590,10 @@ class Analysis : PlanIndex {
   void guards() {
     Walk w = walkFromDrives(true);
     if (w.incomplete) {
-      Finding f;
-      f.rule = "W259";
-      f.severity = Severity::Warning;
-      f.file = in_.planFile;
-      f.message = "the guard analysis stopped after " + std::to_string(in_.pathLimit) +
-                  " paths; contradictory and shadowed guards (W250, W251) were not checked";
-      f.fix = "none needed; W210 below counts only the quirks";
-      out_.push_back(std::move(f));
+      add("W259", in_.planFile, 0,
+          "the guard analysis stopped after " + std::to_string(in_.pathLimit) +
+              " paths; contradictory and shadowed guards (W250, W251) were not checked",
+          "none needed; W210 below counts only the quirks");
       w = walkFromDrives(false);
     } else {
       for (const auto& [ce, why] : w.conflict) {
@@ -767,24 +749,20 @@ class BoundWalk : PlanIndex {
         k.reads += tried;
         max(b, k);
       }
-      for (size_t i = 0; i < v.size();) {
-        size_t j = i, group = 0;
-        while (j < v.size() && (*v[j])[ce_field::priority] == (*v[i])[ce_field::priority]) group += reads(*v[j++]);
-        for (size_t k = i; k < j; ++k) {
-          SubtreeBound x = of(static_cast<uint32_t>((*v[k])[ce_field::child]));
-          x.reads += group;
+      for (const auto& group : runsOf(v, ce_field::priority)) {
+        size_t groupReads = 0;
+        for (const ElementDesc* ce : group) groupReads += reads(*ce);
+        for (const ElementDesc* ce : group) {
+          SubtreeBound x = of(static_cast<uint32_t>((*ce)[ce_field::child]));
+          x.reads += groupReads;
           max(b, x);
         }
-        i = j;
       }
       b.nesting += 1;
     }
     return memo_[id] = b;
   }
-  static size_t reads(const ElementDesc& e) {
-    const int cmp = e[e.kind == Kind::Drive ? static_cast<int>(drive_field::comparator) : static_cast<int>(ce_field::comparator)];
-    return cmp == CMP_TR || cmp == CMP_FL ? 0 : 1;
-  }
+  static size_t reads(const ElementDesc& e) { return releaserOf(e).readsSense() ? 1 : 0; }
 
  private:
   static void max(SubtreeBound& a, const SubtreeBound& b) {

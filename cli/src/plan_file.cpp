@@ -93,6 +93,30 @@ const char* problemRule(ProblemCode c) {
   return "E101";
 }
 
+// The field a refusal names, as the line spells it: the command's letters,
+// the field's name, its text and its type letter (fields.h).
+struct RefusedField {
+  std::string group, letter, name, token;
+  char type = 'n';
+};
+RefusedField refusedField(const std::string& line, const CommandResult& r) {
+  const auto w = commandWords(line);
+  RefusedField f;
+  f.group = w.size() > 0 ? w[0].first : "";
+  f.letter = w.size() > 1 ? w[1].first : "";
+  const size_t i = r.field ? r.field - 1u : 0u;
+  f.name = commandFieldName(f.group, f.letter, i);
+  f.token = r.field && w.size() > 1u + r.field ? w[1u + r.field].first : "";
+  Kind kind;
+  if (f.group == "A" && f.letter.size() == 1 && kindOfLetter(f.letter[0], kind))
+    f.type = static_cast<char>(fieldSpec(kind)[i]);
+  else if (f.group == "M" || (f.group == "R" && f.letter == "C"))
+    f.type = i == 0 && f.letter == "N" ? 'r' : 'b';
+  else if (f.group == "I")
+    f.type = 'u';
+  return f;
+}
+
 // The rule of a refused command line: a value too wide for the ID width has
 // its own (its fix is --ids 16).
 template <class Id>
@@ -101,18 +125,10 @@ const char* refusalRule(const CommandResult& r, const std::string& line) {
     case Refusal::DuplicateId: return "E104";
     case Refusal::NoRoom: return "E105";
     case Refusal::OutOfRange: {
-      const auto w = commandWords(line);
-      Kind k;
-      if (w.size() > 1u + r.field && w[0].first == "A" && w[1].first.size() == 1 &&
-          kindOfLetter(w[1].first[0], k) && r.field > 0) {
-        const char type = fieldSpec(k)[r.field - 1];
-        const std::string token = w[1 + r.field].first;
-        const bool idWide = type == 'i' || type == 'p' || type == 'r' || type == 'n';
-        if (idWide && token.find_first_not_of("0123456789") == std::string::npos && token.size() < 10 &&
-            std::stoul(token) > IdTraits<Id>::kMax)
-          return "E103";
-      }
-      return "E102";
+      const RefusedField f = refusedField(line, r);
+      const bool idWide = f.type == 'i' || f.type == 'p' || f.type == 'r' || f.type == 'n';
+      const bool digits = !f.token.empty() && f.token.size() < 10 && f.token.find_first_not_of("0123456789") == std::string::npos;
+      return idWide && digits && std::stoul(f.token) > IdTraits<Id>::kMax ? "E103" : "E102";
     }
     default: return "E101";
   }
@@ -124,11 +140,7 @@ void pushProblem(const PlanDesc& desc, const std::vector<std::string>& lines, co
                  const Problem& p, Diagnostics& diags) {
   const ElementDesc* e = desc.find(p.id);
   const int lineNo = e ? e->line : 0;
-  int column = 0;
-  if (e && p.field && lineNo > 0) {
-    const auto w = commandWords(lines[static_cast<size_t>(lineNo - 1)]);
-    if (w.size() > 1u + p.field) column = w[1 + p.field].second;
-  }
+  const int column = e && p.field && lineNo > 0 ? commandFieldColumn(lines[static_cast<size_t>(lineNo - 1)], p.field - 1u) : 0;
   std::ostringstream m;
   if (e) m << kindCommand(p.kind) << " " << p.id << ": ";
   const std::string field = p.field ? fieldName(p.kind, p.field - 1u) : "";
@@ -197,23 +209,19 @@ std::vector<Problem> cyclesOf(const PlanDesc& desc) {
 
 }  // namespace
 
+int commandFieldColumn(const std::string& line, size_t field) {
+  const auto w = commandWords(line);
+  return w.size() > 2 + field ? w[2 + field].second : 0;
+}
+
 template <class Id>
 std::string refusalMessage(const std::string& line, const CommandResult& r) {
   const auto w = commandWords(line);
-  std::string group = w.size() > 0 ? w[0].first : "";
-  std::string letter = w.size() > 1 ? w[1].first : "";
+  const RefusedField rf = refusedField(line, r);
+  const std::string &group = rf.group, &letter = rf.letter, &field = rf.name, &token = rf.token;
+  const char type = rf.type;
   const std::string cmd = group + " " + letter;
-  const size_t fieldIndex = r.field ? r.field - 1u : 0u;
-  const std::string field = commandFieldName(group, letter, fieldIndex);
-  const std::string token = r.field && w.size() > 1u + r.field ? w[1u + r.field].first : "";
-  char type = 'n';
   Kind kind;
-  if (group == "A" && letter.size() == 1 && kindOfLetter(letter[0], kind))
-    type = static_cast<char>(fieldSpec(kind)[fieldIndex]);
-  else if (group == "M" || (group == "R" && letter == "C"))
-    type = fieldIndex == 0 && letter == "N" ? 'r' : 'b';
-  else if (group == "I")
-    type = 'u';
   const int bits = IdTraits<Id>::kBits;
   const std::string idWidth = std::string(bits == 8 ? "an " : "a ") + std::to_string(bits) + "-bit ID (0.." +
                               std::to_string(IdTraits<Id>::kMax) + ")";

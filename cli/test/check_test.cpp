@@ -203,6 +203,8 @@ TEST(CheckRules, IdWidthErrorSaysSixteenBitsWouldHoldIt) {
   const Finding* f = first(fs, "E103");
   ASSERT_NE(f, nullptr) << codes(fs);
   EXPECT_NE(f->message.find("8-bit"), std::string::npos) << f->message;
+  // So is an R I count beyond the ID width.
+  EXPECT_TRUE(has(run("R I 0 0 0 0 1 300\nA A 1 1 0\nA D 90 1 5 0 1 4 0 0 0 0 0 0\n"), "E103"));
   // A comparator code out of range is no ID-width problem.
   EXPECT_FALSE(has(run(withDrive("A E 30 20 1 1 0 1 300 0 0 0\n")), "E103"));
 }

@@ -56,6 +56,11 @@ bool loadNamesFile(const std::string& path, int idBits, Names& names, Diagnostic
 bool parseNamesLine(const std::string& line, int idBits, Names& names, int lineNo, std::string& error,
                     int* column = nullptr);
 
+// The 1-based column of field `field` (0-based: 0 is the id of an `A`
+// command) of the command on a line, after an optional PLAN; 0 when the
+// line has no such field.
+int commandFieldColumn(const std::string& line, size_t field);
+
 // The message for a refused command line (without file and line).
 template <class Id>
 std::string refusalMessage(const std::string& line, const CommandResult& r);
