@@ -7,6 +7,7 @@ add_library(instinct_host STATIC
   src/trace.cpp
   src/footprint.cpp
   src/check.cpp
+  src/stack_usage.cpp
   src/state.cpp)
 target_include_directories(instinct_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(instinct_host PUBLIC instinct_core)
@@ -17,7 +18,8 @@ add_executable(instinct
   src/commands/run.cpp
   src/commands/info.cpp
   src/commands/bench.cpp
-  src/commands/check.cpp)
+  src/commands/check.cpp
+  src/commands/check_target.cpp)
 # instinct_model (model/) is defined after this folder; CMake resolves the
 # name when it generates the build.
 target_link_libraries(instinct PRIVATE instinct_host instinct_model CLI11::CLI11)

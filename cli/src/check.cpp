@@ -793,9 +793,73 @@ PlanBounds planBounds(const PlanDesc& plan) {
   return b;
 }
 
+uint64_t CycleWork::cost(const StepCosts& c) const {
+  return c.cycle + drives * c.drive + sortDrives * c.sortDrive + sortPairs * c.sortPair +
+         competences * c.competence + ces * c.ce + orPairs * c.orPair + patterns * c.pattern;
+}
+
+namespace {
+
+// The costliest path below each element (SPEC §5-§8, as the core walks it:
+// engine.h), memoised like BoundWalk.
+class CostWalk : PlanIndex {
+ public:
+  CostWalk(const PlanDesc& plan, const StepCosts& costs) : PlanIndex(plan), costs_(costs) {}
+  CycleWork of(uint32_t id) {
+    auto m = memo_.find(id);
+    if (m != memo_.end()) return m->second;
+    CycleWork w;
+    const ElementDesc& e = *byId_.at(id);
+    if (e.kind == Kind::ActionPattern) {
+      for (const ElementDesc* a : apes_[id]) keepCostlier(w, of(static_cast<uint32_t>((*a)[ape_field::child])));
+      w.patterns += 1;
+    } else if (e.kind == Kind::Competence) {
+      const auto& v = ces_[id];
+      for (const ElementDesc* ce : v) keepCostlier(w, of(static_cast<uint32_t>((*ce)[ce_field::child])));
+      // Entry reads each releaser; the scans after a CE ran (findNextCE,
+      // clearCompetence) pass over each CE; an OR competence's resume runs
+      // a scan for each CE of the group that fails.
+      size_t group = 0;
+      for (const auto& g : runsOf(v, ce_field::priority)) group = std::max(group, g.size());
+      w.competences += 1;
+      w.ces += v.size();
+      if (e[competence_field::useOR] != 0) w.orPairs += v.size() * group;
+    }
+    return memo_[id] = w;
+  }
+  void keepCostlier(CycleWork& into, const CycleWork& w) const {
+    if (w.cost(costs_) - costs_.cycle > into.cost(costs_) - costs_.cycle) into = w;
+  }
+
+ private:
+  const StepCosts& costs_;
+  std::map<uint32_t, CycleWork> memo_;
+};
+
+}  // namespace
+
+uint64_t worstCycleCost(const PlanDesc& plan, const StepCosts& costs, CycleWork* work) {
+  CostWalk walk(plan, costs);
+  const std::vector<const ElementDesc*> drives = plan.ofKind(Kind::Drive);
+  const uint64_t n = drives.size();
+  CycleWork below;  // the costliest subtree of any drive
+  for (const ElementDesc* d : drives) walk.keepCostlier(below, walk.of(static_cast<uint32_t>((*d)[drive_field::child])));
+  // Either one drive runs after all the others were tried, or none runs.
+  CycleWork runs = below, none;
+  runs.drives = n ? n - 1 : 0;
+  none.drives = n;
+  CycleWork w = runs.cost(costs) >= none.cost(costs) ? runs : none;
+  // Any cycle may start by re-sorting (the first, and any after a priority
+  // changed); insertion sort swaps each pair at most once.
+  w.sortDrives = n;
+  w.sortPairs = n * (n ? n - 1 : 0) / 2;
+  if (work) *work = w;
+  return w.cost(costs);
+}
+
 namespace {
 template <class Id>
-std::vector<Finding> checkWith(const CheckRequest& rq, PlanBounds* bounds) {
+std::vector<Finding> checkWith(const CheckRequest& rq, PlanBounds* bounds, PlanDesc* plan) {
   Diagnostics diags;
   HostPlanner<Id> planner;
   const bool loaded = planner.loadText(rq.planText, rq.planFile, rq.lenient, diags);
@@ -815,13 +879,14 @@ std::vector<Finding> checkWith(const CheckRequest& rq, PlanBounds* bounds) {
   in.plan = &planner.desc();
   for (Finding& f : analysePlan(in)) out.push_back(std::move(f));
   if (bounds) *bounds = planBounds(planner.desc());
+  if (plan) *plan = planner.desc();
   return out;
 }
 }  // namespace
 
-std::vector<Finding> checkPlan(const CheckRequest& rq, PlanBounds* bounds) {
+std::vector<Finding> checkPlan(const CheckRequest& rq, PlanBounds* bounds, PlanDesc* plan) {
   if (bounds) *bounds = PlanBounds();
-  return rq.idBits == 16 ? checkWith<uint16_t>(rq, bounds) : checkWith<uint8_t>(rq, bounds);
+  return rq.idBits == 16 ? checkWith<uint16_t>(rq, bounds, plan) : checkWith<uint8_t>(rq, bounds, plan);
 }
 
 int checkExitStatus(const std::vector<Finding>& findings, bool strict) {

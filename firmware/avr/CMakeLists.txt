@@ -91,6 +91,10 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
           target_compile_definitions(${elf} PRIVATE FW_BASELINE=1)
         endif()
         target_link_options(${elf} PRIVATE -Wl,-Map=${CMAKE_BINARY_DIR}/${elf}.map)
+        # The link-time code's frame sizes and assembly, kept beside the ELF
+        # (<elf>.elf.ltrans*.ltrans.su and .s): `instinct check --target`
+        # bounds the stack from them. Neither changes the code.
+        target_link_options(${elf} PRIVATE -fstack-usage -save-temps)
         add_custom_command(TARGET ${elf} POST_BUILD
                            COMMAND ${CMAKE_SIZE} --format=avr --mcu=${mcu} $<TARGET_FILE:${elf}>
                            VERBATIM)

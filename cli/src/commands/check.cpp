@@ -1,11 +1,17 @@
 // instinct check: the plan's findings (host/check.h), for a person, as JSON
 // or as SARIF 2.1.0 for CI code scanning.
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "check_target.h"
 #include "commands.h"
 #include "instinct/host/check.h"
 #include "instinct/host/plan_file.h"
+
+#ifndef INSTINCT_FIRMWARE_DIR
+#define INSTINCT_FIRMWARE_DIR ""
+#endif
 
 namespace instinct::cli {
 
@@ -18,11 +24,14 @@ struct CheckOptions {
   std::string format = "text";
   bool strict = false;
   bool lenient = false;
+  // --target: host, or an AVR part whose bench firmware this build made.
+  std::string target = "host";
+  std::string firmware = INSTINCT_FIRMWARE_DIR;
 };
 
 const char* severityWord(host::Severity s) { return s == host::Severity::Error ? "error" : "warning"; }
 
-std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bounds) {
+std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bounds, host::PlanDesc& plan) {
   host::Diagnostics diags;
   host::CheckRequest rq;
   rq.planFile = o.plan;
@@ -33,7 +42,37 @@ std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bou
     if (!host::readFile(o.names, rq.namesText, diags)) return host::findingsOf(diags);
     rq.namesFile = o.names;
   }
-  return host::checkPlan(rq, &bounds);
+  return host::checkPlan(rq, &bounds, &plan);
+}
+
+std::string thousands(uint64_t v) {
+  std::string s = std::to_string(v);
+  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<size_t>(i), ",");
+  return s;
+}
+
+void printTargetText(const TargetBounds& t) {
+  if (!t.stack.error.empty()) {
+    std::cout << "on " << t.target << ": no stack bound: " << t.stack.error << "\n";
+  } else {
+    std::cout << "on " << t.target << ", any world, events on or off: stack <= " << t.stack.bytes
+              << " bytes below the caller's stack pointer outside the callbacks (";
+    for (size_t i = 0; i < t.stack.chain.size(); ++i) std::cout << (i ? " > " : "") << t.stack.chain[i];
+    std::cout << ")\n";
+  }
+  if (!t.costsKnown) return;
+  const host::CycleWork& w = t.work;
+  std::cout << "on " << t.target << ", any world, monitor off: <= " << thousands(t.cycles)
+            << " CPU cycles a plan cycle outside the callbacks (" << w.drives << " drives tried, " << w.sortDrives
+            << " re-sorted with " << w.sortPairs << " swaps, " << w.competences << " competences with " << w.ces
+            << " CEs and " << w.orPairs << " OR-group pairs, " << w.patterns << " action patterns), so at least "
+            << thousands(static_cast<uint64_t>(t.rate())) << " plan cycles a second at " << t.frequency / 1000000
+            << " MHz, callbacks excluded\n";
+  const host::StepCosts& c = t.costs;
+  std::cout << "  step costs measured in simavr (" << t.calibration.size() << " calibration cycles, "
+            << t.firmware.substr(t.firmware.find_last_of('/') + 1) << "): cycle " << c.cycle << ", drive "
+            << c.drive << ", sort " << c.sortDrive << " a drive + " << c.sortPair << " a swap, competence "
+            << c.competence << ", CE " << c.ce << ", OR pair " << c.orPair << ", pattern " << c.pattern << "\n";
 }
 
 void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b) {
@@ -62,6 +101,36 @@ nlohmann::ordered_json boundsJson(const host::PlanBounds& b) {
   return {{"nesting", b.nesting}, {"sense_reads", b.senseReads}, {"action_calls", b.actionCalls}};
 }
 
+nlohmann::ordered_json targetJson(const TargetBounds& t) {
+  using json = nlohmann::ordered_json;
+  json j;
+  j["target"] = t.target;
+  j["firmware"] = t.firmware;
+  j["error"] = t.error.empty() ? json(nullptr) : json(t.error);
+  j["stack_bytes"] = t.stack.error.empty() ? json(t.stack.bytes) : json(nullptr);
+  j["stack_chain"] = t.stack.chain;
+  if (!t.costsKnown) return j;
+  const host::CycleWork& w = t.work;
+  const host::StepCosts& c = t.costs;
+  j["cycles"] = t.cycles;
+  j["frequency_hz"] = t.frequency;
+  j["plan_cycles_per_second"] = static_cast<uint64_t>(t.rate());
+  j["work"] = {{"drives", w.drives},           {"sort_drives", w.sortDrives}, {"sort_pairs", w.sortPairs},
+               {"competences", w.competences}, {"ces", w.ces},               {"or_pairs", w.orPairs},
+               {"patterns", w.patterns}};
+  j["step_costs"] = {{"cycle", c.cycle},       {"drive", c.drive}, {"sort_drive", c.sortDrive},
+                     {"sort_pair", c.sortPair}, {"competence", c.competence}, {"ce", c.ce},
+                     {"or_pair", c.orPair},     {"pattern", c.pattern}};
+  j["calibration_cycles"] = t.calibration.size();
+  // Each calibration cycle, measured against what the step costs make of it.
+  json cal = json::array();
+  for (const CalibrationPoint& p : t.calibration)
+    cal.push_back({{"series", p.series}, {"size", p.size}, {"cycle", p.cycle}, {"measured", p.measured},
+                   {"bound", p.work.cost(c)}});
+  j["calibration"] = cal;
+  return j;
+}
+
 nlohmann::ordered_json findingJson(const host::Finding& f) {
   const host::CheckRule* rule = host::findCheckRule(f.rule);
   nlohmann::ordered_json j;
@@ -78,7 +147,8 @@ nlohmann::ordered_json findingJson(const host::Finding& f) {
   return j;
 }
 
-void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b, int status) {
+void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b,
+               const TargetBounds* t, int status) {
   nlohmann::ordered_json j;
   j["plan"] = o.plan;
   j["names"] = o.names.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.names);
@@ -92,6 +162,7 @@ void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, cons
   j["errors"] = errors;
   j["warnings"] = warnings;
   j["bounds"] = boundsJson(b);
+  j["target"] = t ? targetJson(*t) : nlohmann::ordered_json(o.target);
   j["exit_status"] = status;
   std::cout << j.dump(2) << "\n";
 }
@@ -136,14 +207,28 @@ void printRules() {
 
 int check(const CheckOptions& o) {
   host::PlanBounds bounds;
-  const std::vector<host::Finding> fs = findings(o, bounds);
-  const int status = host::checkExitStatus(fs, o.strict);
-  if (o.format == "json")
-    printJson(o, fs, bounds, status);
-  else if (o.format == "sarif")
+  host::PlanDesc plan;
+  const std::vector<host::Finding> fs = findings(o, bounds, plan);
+  int status = host::checkExitStatus(fs, o.strict);
+  // The target's bounds need a well-formed plan; without them the check
+  // did not do what it was asked, so it fails.
+  std::unique_ptr<TargetBounds> target;
+  if (o.target != "host" && bounds.known) {
+    target = std::make_unique<TargetBounds>(targetBounds(plan, o.target, o.ids, o.firmware));
+    if (!target->error.empty()) {
+      std::cerr << "instinct check: --target " << o.target << ": " << target->error
+                << "; build the firmware (avr-gcc) or pass --firmware DIR\n";
+      status = 2;
+    }
+  }
+  if (o.format == "json") {
+    printJson(o, fs, bounds, target.get(), status);
+  } else if (o.format == "sarif") {
     printSarif(fs);
-  else
+  } else {
     printText(fs, bounds);
+    if (target) printTargetText(*target);
+  }
   return status;
 }
 
@@ -162,6 +247,11 @@ void addCheck(CLI::App& app) {
       ->check(CLI::IsMember({"text", "json", "sarif"}));
   cmd->add_flag("--strict", o->strict, "exit 1 when there are warnings");
   cmd->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning, as a robot does");
+  cmd->add_option("--target", o->target,
+                  "host, or an AVR part: then also the worst-case stack and CPU cycles of a plan cycle there, from "
+                  "the bench firmware (frames from -fstack-usage, step costs measured in simavr)")
+      ->check(CLI::IsMember({"host", "atmega2560", "atmega328p"}));
+  cmd->add_option("--firmware", o->firmware, "folder of the bench firmware ELFs (AVR targets)");
   cmd->add_flag("--rules", *listRules, "list every rule and exit");
   cmd->callback([o, listRules] {
     if (*listRules) {

@@ -80,6 +80,32 @@ struct PlanBounds {
 };
 PlanBounds planBounds(const PlanDesc& plan);
 
+// What one step of the core's plan cycle costs on a target, in CPU cycles
+// outside the callbacks (monitor off): `instinct check --target` measures
+// them in simavr on calibration plans (each the most one more step was seen
+// to add, so that the bound is an upper one).
+struct StepCosts {
+  uint32_t cycle = 0;       // the call, its set-up, the drive that runs and its action call
+  uint32_t drive = 0;       // each further drive tried that does not run
+  uint32_t sortDrive = 0;   // re-sorting the drives (after a priority changed): each drive
+  uint32_t sortPair = 0;    // ... and each pair of drives it has to swap
+  uint32_t competence = 0;  // each competence on the path
+  uint32_t ce = 0;          // each CE of such a competence (its releaser, the scans over it)
+  uint32_t orPair = 0;      // an OR competence's resume: each CE of its largest priority group, times each CE
+  uint32_t pattern = 0;     // each action pattern on the path
+};
+
+// The step counts of the worst plan cycle the plan's structure allows, for
+// any world, and what they cost.
+struct CycleWork {
+  uint64_t drives = 0, sortDrives = 0, sortPairs = 0, competences = 0, ces = 0, orPairs = 0, patterns = 0;
+  uint64_t cost(const StepCosts& c) const;
+};
+// The costliest cycle: every drive tried before the last, the drives
+// re-sorted from the worst order, then the costliest path below one drive.
+// Returns the cost; `work` (if given) gets its step counts.
+uint64_t worstCycleCost(const PlanDesc& plan, const StepCosts& costs, CycleWork* work = nullptr);
+
 // What `instinct check` reads: the plan's text and, optionally, a names
 // file's.
 struct CheckRequest {
@@ -92,8 +118,8 @@ struct CheckRequest {
 
 // Parts 1 and 2: the load's errors (and, with lenient, its skipped lines),
 // then, when the plan is well formed, analysePlan's warnings (and, given
-// bounds, its planBounds).
-std::vector<Finding> checkPlan(const CheckRequest& request, PlanBounds* bounds = nullptr);
+// bounds, its planBounds; given plan, the plan's description).
+std::vector<Finding> checkPlan(const CheckRequest& request, PlanBounds* bounds = nullptr, PlanDesc* plan = nullptr);
 
 // The exit status of `instinct check`: 2 with an error, 1 with a warning
 // under strict, else 0.

@@ -1,0 +1,210 @@
+// The AVR bounds of `instinct check --target` are sound: on every bundled
+// plan, under its own scenarios and many random worlds, the bench firmware in
+// simavr (`instinct bench`) never measures a plan cycle above the CPU-cycle
+// bound, nor a stack above the stack bound, on either part. The tightness
+// (bound against the largest measured value) is printed for each plan.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "instinct/host/plan_file.h"
+#include "shell_run.h"
+
+using namespace instinct;
+using namespace instinct::host;
+using instinct::test::runShell;
+using instinct::test::shellQuote;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* const kTargets[] = {"atmega2560", "atmega328p"};
+
+std::string firmwareDir() { return INSTINCT_FIRMWARE_BUILD_DIR; }
+bool haveFirmware() {
+  return fs::exists(firmwareDir() + "/bench-ram-id8-atmega2560.elf") &&
+         fs::exists(firmwareDir() + "/bench-ram-id8-atmega328p.elf");
+}
+
+// A random world over the plan's senses (at and either side of every
+// threshold and band edge) and actions (any outcome), and timer ticks.
+std::string randomScenario(const PlanDesc& plan, uint32_t seed, int cycles) {
+  std::set<int> cuts = {0};
+  std::set<uint32_t> senses, actions;
+  for (const ElementDesc& e : plan.elements) {
+    if (e.kind == Kind::Action) actions.insert(static_cast<uint32_t>(e[action_field::actionID]));
+    if (e.kind != Kind::Drive && e.kind != Kind::CompetenceElement) continue;
+    const int base = e.kind == Kind::Drive ? static_cast<int>(drive_field::senseID) : static_cast<int>(ce_field::senseID);
+    senses.insert(static_cast<uint32_t>(e[base]));
+    for (int edge : {e[base + 2], e[base + 2] - e[base + 3], e[base + 2] + e[base + 3], e[base + 2] - e[base + 4],
+                     e[base + 2] + e[base + 4]})
+      for (int d : {-1, 0, 1}) cuts.insert(std::clamp(edge + d, -32768, 32767));
+  }
+  const std::vector<int> values(cuts.begin(), cuts.end());
+  const std::vector<uint32_t> s(senses.begin(), senses.end()), a(actions.begin(), actions.end());
+  std::mt19937 rng(seed);
+  std::ostringstream out;
+  out << "# random world " << seed << "\n";
+  static const char kOutcome[] = {'F', 'S', 'P', 'E'};
+  for (int c = 0; c < cycles; ++c) {
+    const int changes = static_cast<int>(rng() % (seed % 3 == 0 ? 8 : 3));
+    for (int k = 0; k < changes && !s.empty(); ++k)
+      out << "sense " << s[rng() % s.size()] << ' ' << values[rng() % values.size()] << "\n";
+    if (!a.empty() && rng() % 3 == 0) out << "action " << a[rng() % a.size()] << ' ' << kOutcome[rng() % 4] << "\n";
+    if (rng() % 4 == 0) out << "timers " << 1 + rng() % 2 << "\n";
+    out << "cycle 1\n";
+  }
+  return out.str();
+}
+
+struct BundledPlan {
+  fs::path file;
+  std::vector<fs::path> scenarios;  // its own
+};
+
+std::vector<BundledPlan> bundledPlans() {
+  std::vector<BundledPlan> v;
+  for (const auto& e : fs::directory_iterator(INSTINCT_PLANS))
+    if (e.path().extension() == ".inst" && e.path().stem().string().find("-Names") == std::string::npos) {
+      BundledPlan p{e.path(), {}};
+      fs::path scn = e.path();
+      scn.replace_extension(".scenario");
+      if (fs::exists(scn)) p.scenarios.push_back(scn);
+      v.push_back(p);
+    }
+  if (fs::is_directory(INSTINCT_SHARED_PLANS))
+    for (const auto& e : fs::recursive_directory_iterator(INSTINCT_SHARED_PLANS))
+      if (e.path().extension() == ".inst" && e.path().stem().string().find("-Names") == std::string::npos) {
+        BundledPlan p{e.path(), {}};
+        const std::string stem = e.path().stem().string();
+        const fs::path fw = fs::path(INSTINCT_SOURCE_DIR) / "firmware" / "scenarios";
+        if (stem == "Plan6") {
+          p.scenarios.push_back(fw / "plan6.scn");
+          for (int i = 1; i <= 6; ++i) p.scenarios.push_back(fw / ("plan6-random-" + std::to_string(i) + ".scn"));
+        }
+        if (stem == "DiaPlan3") p.scenarios.push_back(fw / "diaplan3.scn");
+        v.push_back(p);
+      }
+  std::sort(v.begin(), v.end(), [](const BundledPlan& a, const BundledPlan& b) { return a.file < b.file; });
+  return v;
+}
+
+nlohmann::json runJson(const std::string& cmd) {
+  const test::ShellResult r = runShell(cmd);
+  if (r.status < 0 || r.out.empty()) return nullptr;
+  try {
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    j["_status"] = r.status;
+    j["_stderr"] = r.err;
+    return j;
+  } catch (...) {
+    return nullptr;
+  }
+}
+
+TEST(CheckTarget, NoMeasuredCycleOrStackExceedsTheBoundsOnAnyBundledPlan) {
+  if (!haveFirmware()) GTEST_SKIP() << "no bench firmware in " << firmwareDir() << " (built without avr-gcc)";
+  if (!fs::is_directory(INSTINCT_SHARED_PLANS))
+    std::cout << "[ note ] the plan corpus " << INSTINCT_SHARED_PLANS << " is absent: plans/ only\n";
+  const fs::path tmp = fs::temp_directory_path() / ("instinct_check_target_" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  const std::string exe = shellQuote(INSTINCT_EXE);
+  size_t plansMeasured = 0;
+  for (const BundledPlan& bp : bundledPlans()) {
+    const std::string plan = bp.file.string();
+    // The width the plan loads with, strictly (the bench does not skip lines).
+    int ids = 8;
+    HostPlanner<uint8_t> p8;
+    HostPlanner<uint16_t> p16;
+    Diagnostics d;
+    PlanDesc desc;
+    if (p8.loadFile(plan, false, d)) {
+      desc = p8.desc();
+    } else if (d.clear(), p16.loadFile(plan, false, d)) {
+      ids = 16;
+      desc = p16.desc();
+    } else {
+      std::cout << "[ note ] " << bp.file.filename().string()
+                << ": not loaded without --lenient, so the bench cannot run it (checked in check_test)\n";
+      continue;
+    }
+    std::vector<std::string> scenarios;
+    for (const fs::path& s : bp.scenarios) scenarios.push_back(s.string());
+    for (uint32_t seed = 1; seed <= 6; ++seed) {
+      const fs::path f = tmp / (bp.file.stem().string() + "-" + std::to_string(seed) + ".scn");
+      std::ofstream(f) << randomScenario(desc, seed * 7919u + static_cast<uint32_t>(plan.size()), 300);
+      scenarios.push_back(f.string());
+    }
+    std::string scnArgs;
+    for (const std::string& s : scenarios) scnArgs += " --scenario " + shellQuote(s);
+    // Each part at the plan's width; the project's own plans on the 2560
+    // with 16-bit IDs too (its own firmware, its own calibration).
+    std::vector<std::pair<std::string, int>> runs = {{kTargets[0], ids}, {kTargets[1], ids}};
+    if (ids == 8 && bp.file.parent_path() == fs::path(INSTINCT_PLANS)) runs.push_back({kTargets[0], 16});
+    for (const auto& [target, width] : runs) {
+      const std::string common = " --target " + target + " --ids " + std::to_string(width) +
+                                 " --firmware " + shellQuote(firmwareDir()) + " --format json";
+      const nlohmann::json check = runJson(exe + " check " + shellQuote(plan) + common);
+      ASSERT_TRUE(check.is_object()) << plan << " " << target;
+      ASSERT_TRUE(check["target"].is_object()) << plan << ": " << check.dump();
+      const nlohmann::json& t = check["target"];
+      ASSERT_TRUE(t["error"].is_null()) << plan << " " << target << ": " << t["error"];
+      const uint64_t cycleBound = t["cycles"].get<uint64_t>();
+      const uint32_t stackBound = t["stack_bytes"].get<uint32_t>();
+      // Monitor off for the cycles (the bound's terms); events on too for
+      // the stack, whose bound holds either way.
+      const nlohmann::json bench = runJson(exe + " bench " + shellQuote(plan) + scnArgs + common);
+      if (bench.is_object() && bench.value("_status", 1) != 0 &&
+          bench["_stderr"].get<std::string>().find("bytes of RAM") != std::string::npos) {
+        std::cout << "[ note ] " << bp.file.filename().string() << " does not fit " << target << "'s RAM\n";
+        continue;
+      }
+      ASSERT_TRUE(bench.is_object()) << plan << " " << target;
+      ASSERT_EQ(bench["_status"], 0) << plan << " " << target << ": " << bench["_stderr"];
+      const nlohmann::json events =
+          runJson(exe + " bench " + shellQuote(plan) + " --scenario " + shellQuote(scenarios.back()) + common + " --events");
+      ASSERT_TRUE(events.is_object() && events["_status"] == 0) << plan << " " << target;
+      const uint64_t maxCycles = bench["net_cycles"]["max"].get<uint64_t>();
+      const uint32_t maxStack = std::max(bench["stack_bytes"].get<uint32_t>(), events["stack_bytes"].get<uint32_t>());
+      EXPECT_LE(maxCycles, cycleBound) << plan << " on " << target;
+      EXPECT_LE(maxStack, stackBound) << plan << " on " << target;
+      std::ostringstream line;
+      line.precision(2);
+      line << std::fixed << "[ tight ] " << bp.file.filename().string() << " on " << target << " (ids " << width
+           << ", " << bench["cycles"] << " cycles of " << scenarios.size() << " scenarios): CPU cycles bound "
+           << cycleBound << ", largest measured " << maxCycles << " (x"
+           << static_cast<double>(cycleBound) / static_cast<double>(std::max<uint64_t>(maxCycles, 1))
+           << "); stack bound " << stackBound << " B, largest measured " << maxStack << " B (x"
+           << static_cast<double>(stackBound) / static_cast<double>(std::max<uint32_t>(maxStack, 1)) << ")\n";
+      std::cout << line.str();
+    }
+    ++plansMeasured;
+  }
+  fs::remove_all(tmp);
+  EXPECT_GE(plansMeasured, 8u);  // plans/ alone has eight
+}
+
+TEST(CheckTarget, ABrokenStackFileIsRefusedNotGuessed) {
+  if (!haveFirmware()) GTEST_SKIP() << "no bench firmware in " << firmwareDir() << " (built without avr-gcc)";
+  // A firmware folder whose ELF has no .su beside it: the stack bound is
+  // refused with the reason, and the check fails (exit 2).
+  const fs::path tmp = fs::temp_directory_path() / ("instinct_check_target_nosu_" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  fs::copy_file(firmwareDir() + "/bench-ram-id8-atmega2560.elf", tmp / "bench-ram-id8-atmega2560.elf");
+  const test::ShellResult r =
+      runShell(shellQuote(INSTINCT_EXE) + " check " + shellQuote(std::string(INSTINCT_PLANS) + "/latching.inst") +
+               " --target atmega2560 --firmware " + shellQuote(tmp.string()));
+  fs::remove_all(tmp);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("-fstack-usage"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("no stack bound"), std::string::npos) << r.out;
+}
+
+}  // namespace
