@@ -266,8 +266,16 @@ void checkPlan(Context& c, PlanItem& p) {
     cmd.push_back("--names");
     cmd.push_back(names.string());
   }
-  p.checkCommand = cmd;
-  const ProcessResult r = runProcess(cmd);
+  // With the ATmega2560's bounds (stack, CPU cycles) when this build has its
+  // firmware; else without.
+  std::vector<std::string> withTarget = cmd;
+  withTarget.insert(withTarget.end(), {"--target", "atmega2560"});
+  ProcessResult r = runProcess(withTarget);
+  p.checkCommand = withTarget;
+  if (missingFirmware(r.err)) {
+    r = runProcess(cmd);
+    p.checkCommand = cmd;
+  }
   try {
     if (r.status <= 2) p.check = json::parse(r.out);
   } catch (const json::exception&) {
@@ -832,21 +840,33 @@ std::string markdown(Context& c, double seconds) {
   md << "`instinct check` on every plan (rules: `instinct check --rules`; a plan that does not load gets its errors "
         "only). The plans in `plans/` are written to show one feature each, so their ties are on purpose. The bounds "
         "hold in any world, per plan cycle: competences and patterns nested on the path that runs, sense reads, action "
-        "calls (cli/test/check_bounds_test.cpp holds the core to them under random worlds).\n\n";
-  Table ck({"plan", "errors", "warnings", "rules", "nesting", "sense reads", "action calls"}, "lrrlrrr");
+        "calls (cli/test/check_bounds_test.cpp holds the core to them under random worlds); on the ATmega2560 "
+        "(`--target atmega2560`), the stack below the caller's stack pointer outside the callbacks (frames from the "
+        "firmware's `-fstack-usage`) and the CPU cycles outside the callbacks with the monitor off (step costs measured "
+        "in simavr on calibration plans), with the plan rate that guarantees at 16 MHz. "
+        "cli/test/check_target_test.cpp runs the bench firmware on every plan under its scenarios and random worlds "
+        "and holds every measured cycle and stack to these bounds; its log gives the tightness.\n\n";
+  Table ck({"plan", "errors", "warnings", "rules", "nesting", "sense reads", "action calls", "stack ≤ (2560)",
+            "CPU cycles ≤ (2560)", "plan cycles/s ≥"},
+           "lrrlrrrrrr");
   for (const PlanItem& p : c.plans) {
     if (p.check.is_null()) {
-      ck.row({p.label, "-", "-", "did not run", "-", "-", "-"});
+      ck.row({p.label, "-", "-", "did not run", "-", "-", "-", "-", "-", "-"});
       continue;
     }
     const json& b = p.check["bounds"];
+    const json& t = p.check["target"];
+    auto onTarget = [&](const char* k) {
+      return t.is_object() && t.contains(k) && t[k].is_number() ? n0(t[k].get<double>()) : std::string("-");
+    };
     auto bound = [&](const char* k) { return b.is_object() ? n0(b[k].get<double>()) : std::string("-"); };
     std::map<std::string, int> rules;
     for (const json& f : p.check["findings"]) rules[f["rule"].get<std::string>() + " " + f["name"].get<std::string>()]++;
     std::string list;
     for (const auto& [rule, n] : rules) list += (list.empty() ? "" : ", ") + rule + (n > 1 ? " ×" + std::to_string(n) : "");
     ck.row({p.label, n0(p.check["errors"].get<double>()), n0(p.check["warnings"].get<double>()),
-            list.empty() ? "none" : list, bound("nesting"), bound("sense_reads"), bound("action_calls")});
+            list.empty() ? "none" : list, bound("nesting"), bound("sense_reads"), bound("action_calls"),
+            onTarget("stack_bytes"), onTarget("cycles"), onTarget("plan_cycles_per_second")});
   }
   md << ck.str() << "\n";
   for (const PlanItem& p : c.plans) {

@@ -427,7 +427,7 @@ bool haveAvrTargets() { return false; }
 TargetBounds targetBounds(const host::PlanDesc&, const std::string& target, int, const std::string&) {
   TargetBounds t;
   t.target = target;
-  t.error = "this instinct was built without the simavr harness (libsimavr-dev, libelf-dev)";
+  t.error = "no simavr harness in this build (libsimavr-dev, libelf-dev)";
   return t;
 }
 
