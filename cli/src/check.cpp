@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "instinct/host/plan_file.h"
+#include "instinct/host/trace.h"
 
 namespace instinct::host {
 
@@ -887,6 +888,80 @@ std::vector<Finding> checkWith(const CheckRequest& rq, PlanBounds* bounds, PlanD
 std::vector<Finding> checkPlan(const CheckRequest& rq, PlanBounds* bounds, PlanDesc* plan) {
   if (bounds) *bounds = PlanBounds();
   return rq.idBits == 16 ? checkWith<uint16_t>(rq, bounds, plan) : checkWith<uint8_t>(rq, bounds, plan);
+}
+
+std::string randomWorld(const PlanDesc& plan, uint32_t seed, int cycles) {
+  std::set<int> cuts = {0};
+  std::set<uint32_t> senses, actions;
+  for (const ElementDesc& e : plan.elements) {
+    if (e.kind == Kind::Action) actions.insert(static_cast<uint32_t>(e[action_field::actionID]));
+    if (e.kind != Kind::Drive && e.kind != Kind::CompetenceElement) continue;
+    const Releaser r = releaserOf(e);
+    if (!r.readsSense()) continue;
+    senses.insert(r.sense);
+    for (int edge : {r.value, r.value - r.hysteresis, r.value + r.hysteresis, r.value - r.flex, r.value + r.flex})
+      for (int d : {-1, 0, 1}) cuts.insert(std::clamp(edge + d, -32768, 32767));
+  }
+  const std::vector<int> values(cuts.begin(), cuts.end());
+  const std::vector<uint32_t> s(senses.begin(), senses.end()), a(actions.begin(), actions.end());
+  // A fixed generator (not std::mt19937's distributions, whose output the
+  // standard leaves to the library): the same text everywhere.
+  uint32_t x = seed * 2654435761u + 1u;
+  auto next = [&x]() {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  std::ostringstream out;
+  out << "# random world " << seed << " (instinct check)\n";
+  static const char kOutcome[] = {'S', 'F', 'P', 'E'};
+  for (int c = 0; c < cycles; ++c) {
+    const uint32_t changes = next() % (seed % 3 == 0 ? 8 : 3);
+    for (uint32_t k = 0; k < changes && !s.empty(); ++k) {
+      const uint32_t id = s[next() % s.size()];
+      out << "sense " << id << ' ' << values[next() % values.size()] << "\n";
+    }
+    if (!a.empty() && next() % 3 == 0) {
+      const uint32_t id = a[next() % a.size()];
+      out << "action " << id << ' ' << kOutcome[next() % 4] << "\n";
+    }
+    if (next() % 4 == 0) out << "timers " << 1 + next() % 2 << "\n";
+    out << "cycle 1\n";
+  }
+  return out.str();
+}
+
+namespace {
+template <class Id>
+MeasuredCycles measureWith(const CheckRequest& rq, const std::vector<Scenario>& scenarios) {
+  MeasuredCycles m;
+  for (const Scenario& sc : scenarios) {
+    HostPlanner<Id> p;
+    Diagnostics diags;
+    if (!p.loadText(rq.planText, rq.planFile, rq.lenient, diags)) return m;
+    CoreTraceTarget<HostPlanner<Id>> target(p);
+    size_t reads = 0, actions = 0;
+    const auto endCycle = [&] {
+      m.senseReads = std::max(m.senseReads, reads);
+      m.actionCalls = std::max(m.actionCalls, actions);
+      reads = actions = 0;
+    };
+    runScenario(target, sc, TraceOptions(), [&](const std::string& line) {
+      if (line.compare(0, 6, "cycle ") == 0) endCycle();
+      if (line.compare(0, 6, "sense ") == 0) ++reads;
+      if (line.compare(0, 7, "action ") == 0) ++actions;
+    });
+    endCycle();
+    ++m.scenarios;
+    m.cycles += sc.cycles();
+  }
+  return m;
+}
+}  // namespace
+
+MeasuredCycles measureOnHost(const CheckRequest& rq, const std::vector<Scenario>& scenarios) {
+  return rq.idBits == 16 ? measureWith<uint16_t>(rq, scenarios) : measureWith<uint8_t>(rq, scenarios);
 }
 
 int checkExitStatus(const std::vector<Finding>& findings, bool strict) {

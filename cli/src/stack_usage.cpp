@@ -135,6 +135,23 @@ const LibRoutine* libRoutine(const std::string& label) {
   return nullptr;
 }
 
+// "instinct::Engine<unsigned char, instinct::RamMem>::releases(unsigned
+// char) [clone .constprop.5]" -> "Engine::releases": for a person.
+std::string shortName(const std::string& name) {
+  std::string out;
+  int angle = 0;
+  for (size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    if (c == '<') ++angle;
+    if (angle == 0 && c == '(' && i > 0) break;  // the parameters
+    if (angle == 0) out += c;
+    if (c == '>') --angle;
+  }
+  for (const char* drop : {"(anonymous namespace)::", "instinct::"})
+    for (size_t at; (at = out.find(drop)) != std::string::npos;) out.erase(at, std::string(drop).size());
+  return out;
+}
+
 }  // namespace
 
 StackGraph readStackGraph(const std::string& elfPath) {
@@ -217,7 +234,7 @@ StackBound worstStack(const StackGraph& graph, const std::string& rootPrefix, ui
     Best deepest;
     if (f.indirect) {
       deepest.bytes = pcBytes;
-      deepest.chain = {"(indirect call)"};
+      deepest.chain = {"(indirect call) " + std::to_string(pcBytes)};
     }
     for (const std::string& c : f.calls) {
       auto callee = graph.functions.find(c);
@@ -245,7 +262,7 @@ StackBound worstStack(const StackGraph& graph, const std::string& rootPrefix, ui
     onPath.erase(f.label);
     const uint32_t own = f.measured ? f.bytes : pcBytes;
     out.bytes = own + deepest.bytes;
-    out.chain = {f.name + " " + std::to_string(own) + (f.measured ? "" : " (no .su: its return address)")};
+    out.chain = {shortName(f.name) + " " + std::to_string(own) + (f.measured ? "" : " (no .su: its return address)")};
     out.chain.insert(out.chain.end(), deepest.chain.begin(), deepest.chain.end());
     memo[f.label] = out;
     return true;

@@ -10,10 +10,10 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <sstream>
 
+#include "instinct/host/check.h"
 #include "instinct/host/plan_file.h"
 #include "shell_run.h"
 
@@ -31,37 +31,6 @@ std::string firmwareDir() { return INSTINCT_FIRMWARE_BUILD_DIR; }
 bool haveFirmware() {
   return fs::exists(firmwareDir() + "/bench-ram-id8-atmega2560.elf") &&
          fs::exists(firmwareDir() + "/bench-ram-id8-atmega328p.elf");
-}
-
-// A random world over the plan's senses (at and either side of every
-// threshold and band edge) and actions (any outcome), and timer ticks.
-std::string randomScenario(const PlanDesc& plan, uint32_t seed, int cycles) {
-  std::set<int> cuts = {0};
-  std::set<uint32_t> senses, actions;
-  for (const ElementDesc& e : plan.elements) {
-    if (e.kind == Kind::Action) actions.insert(static_cast<uint32_t>(e[action_field::actionID]));
-    if (e.kind != Kind::Drive && e.kind != Kind::CompetenceElement) continue;
-    const int base = e.kind == Kind::Drive ? static_cast<int>(drive_field::senseID) : static_cast<int>(ce_field::senseID);
-    senses.insert(static_cast<uint32_t>(e[base]));
-    for (int edge : {e[base + 2], e[base + 2] - e[base + 3], e[base + 2] + e[base + 3], e[base + 2] - e[base + 4],
-                     e[base + 2] + e[base + 4]})
-      for (int d : {-1, 0, 1}) cuts.insert(std::clamp(edge + d, -32768, 32767));
-  }
-  const std::vector<int> values(cuts.begin(), cuts.end());
-  const std::vector<uint32_t> s(senses.begin(), senses.end()), a(actions.begin(), actions.end());
-  std::mt19937 rng(seed);
-  std::ostringstream out;
-  out << "# random world " << seed << "\n";
-  static const char kOutcome[] = {'F', 'S', 'P', 'E'};
-  for (int c = 0; c < cycles; ++c) {
-    const int changes = static_cast<int>(rng() % (seed % 3 == 0 ? 8 : 3));
-    for (int k = 0; k < changes && !s.empty(); ++k)
-      out << "sense " << s[rng() % s.size()] << ' ' << values[rng() % values.size()] << "\n";
-    if (!a.empty() && rng() % 3 == 0) out << "action " << a[rng() % a.size()] << ' ' << kOutcome[rng() % 4] << "\n";
-    if (rng() % 4 == 0) out << "timers " << 1 + rng() % 2 << "\n";
-    out << "cycle 1\n";
-  }
-  return out.str();
 }
 
 struct BundledPlan {
@@ -139,7 +108,8 @@ TEST(CheckTarget, NoMeasuredCycleOrStackExceedsTheBoundsOnAnyBundledPlan) {
     for (const fs::path& s : bp.scenarios) scenarios.push_back(s.string());
     for (uint32_t seed = 1; seed <= 6; ++seed) {
       const fs::path f = tmp / (bp.file.stem().string() + "-" + std::to_string(seed) + ".scn");
-      std::ofstream(f) << randomScenario(desc, seed * 7919u + static_cast<uint32_t>(plan.size()), 300);
+      // Not check's own worlds (seeds 1..8): others.
+      std::ofstream(f) << randomWorld(desc, 1000u + seed, 300);
       scenarios.push_back(f.string());
     }
     std::string scnArgs;

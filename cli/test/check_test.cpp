@@ -472,6 +472,35 @@ TEST(CheckTool, JsonAndSarif) {
   fs::remove(warn);
 }
 
+TEST(CheckTool, BoundsAreMeasuredInTheGivenAndRandomWorlds) {
+  // A drive reading sense 1 over a competence of two CEs reading 2 and 3:
+  // at most 3 reads, all of them when the first CE fails and the second runs.
+  const std::string plan = tempPlan("measured.inst",
+                                    "R I 0 0 1 2 1 1\nA A 1 1 0\nA C 20 0\nA E 21 20 1 2 0 2 2 5 0 0\n"
+                                    "A E 22 20 1 1 0 3 2 5 0 0\nA D 90 20 5 0 1 2 0 0 0 0 0 0\n");
+  const std::string scn = tempPlan("measured.scn", "sense 1 9\nsense 3 9\ncycle 2\n");
+  const auto j = nlohmann::json::parse(tool("--format json --worlds 0 --scenario " + test::shellQuote(scn) + " " +
+                                            test::shellQuote(plan))
+                                           .out);
+  EXPECT_EQ(j["bounds"]["sense_reads"], 3);
+  EXPECT_EQ(j["bounds"]["measured"]["worlds"], 1);
+  EXPECT_EQ(j["bounds"]["measured"]["cycles"], 2);
+  EXPECT_EQ(j["bounds"]["measured"]["sense_reads"], 3);
+  EXPECT_EQ(j["bounds"]["measured"]["action_calls"], 1);
+  // The random worlds: eight by default, each 300 cycles.
+  const auto r = nlohmann::json::parse(tool("--format json " + test::shellQuote(plan)).out);
+  EXPECT_EQ(r["bounds"]["measured"]["worlds"], 8);
+  EXPECT_EQ(r["bounds"]["measured"]["cycles"], 2400);
+  EXPECT_LE(r["bounds"]["measured"]["sense_reads"].get<int>(), 3);
+  EXPECT_GE(r["bounds"]["measured"]["sense_reads"].get<int>(), 1);
+  // The text says how tight the bound was.
+  const auto t = tool("--worlds 0 --scenario " + test::shellQuote(scn) + " " + test::shellQuote(plan));
+  EXPECT_NE(t.out.find("up to 3 sense reads (bound 1.00x that)"), std::string::npos) << t.out;
+  // A scenario that cannot be read stops the check.
+  EXPECT_EQ(tool("--scenario /nonexistent.scn " + test::shellQuote(plan)).status, 2);
+  for (const auto& p : {plan, scn}) fs::remove(p);
+}
+
 TEST(CheckTool, RulesListsEveryRule) {
   const auto r = tool("--rules");
   EXPECT_EQ(r.status, 0);

@@ -50,7 +50,8 @@ TEST(StackUsage, TheDeepestChainOfFramesWithAnIndirectCallAsItsReturnAddress) {
   ASSERT_TRUE(b.error.empty()) << b.error;
   EXPECT_EQ(b.bytes, 20u + 9u + 3u);  // top, mid, the pointer call's return address
   ASSERT_EQ(b.chain.size(), 3u);
-  EXPECT_EQ(b.chain.back(), "(indirect call)");
+  EXPECT_EQ(b.chain.front(), "top 20");
+  EXPECT_EQ(b.chain.back(), "(indirect call) 3");
   // Skipping mid leaves top -> leaf.
   EXPECT_EQ(worstStack(g, "top", 3, {"mid("}).bytes, 23u);
 }

@@ -845,7 +845,9 @@ std::string markdown(Context& c, double seconds) {
         "firmware's `-fstack-usage`) and the CPU cycles outside the callbacks with the monitor off (step costs measured "
         "in simavr on calibration plans), with the plan rate that guarantees at 16 MHz. "
         "cli/test/check_target_test.cpp runs the bench firmware on every plan under its scenarios and random worlds "
-        "and holds every measured cycle and stack to these bounds; its log gives the tightness.\n\n";
+        "and holds every measured cycle and stack to these bounds; its log gives the tightness. In brackets: the "
+        "largest value `check` measured in its eight random worlds of 300 plan cycles (host core for sense reads "
+        "and action calls, the bench firmware in simavr for the rest).\n\n";
   Table ck({"plan", "errors", "warnings", "rules", "nesting", "sense reads", "action calls", "stack ≤ (2560)",
             "CPU cycles ≤ (2560)", "plan cycles/s ≥"},
            "lrrlrrrrrr");
@@ -856,17 +858,28 @@ std::string markdown(Context& c, double seconds) {
     }
     const json& b = p.check["bounds"];
     const json& t = p.check["target"];
-    auto onTarget = [&](const char* k) {
-      return t.is_object() && t.contains(k) && t[k].is_number() ? n0(t[k].get<double>()) : std::string("-");
+    auto onTarget = [&](const char* k, const char* measuredKey) {
+      if (!t.is_object() || !t.contains(k) || !t[k].is_number()) return std::string("-");
+      std::string v = n0(t[k].get<double>());
+      if (measuredKey && t.contains("measured") && t["measured"].is_object())
+        v += " (" + n0(t["measured"][measuredKey].get<double>()) + ")";
+      return v;
     };
-    auto bound = [&](const char* k) { return b.is_object() ? n0(b[k].get<double>()) : std::string("-"); };
+    auto bound = [&](const char* k) {
+      if (!b.is_object()) return std::string("-");
+      std::string v = n0(b[k].get<double>());
+      if (b.contains("measured") && b["measured"].is_object()) v += " (" + n0(b["measured"][k].get<double>()) + ")";
+      return v;
+    };
     std::map<std::string, int> rules;
     for (const json& f : p.check["findings"]) rules[f["rule"].get<std::string>() + " " + f["name"].get<std::string>()]++;
     std::string list;
     for (const auto& [rule, n] : rules) list += (list.empty() ? "" : ", ") + rule + (n > 1 ? " ×" + std::to_string(n) : "");
     ck.row({p.label, n0(p.check["errors"].get<double>()), n0(p.check["warnings"].get<double>()),
-            list.empty() ? "none" : list, bound("nesting"), bound("sense_reads"), bound("action_calls"),
-            onTarget("stack_bytes"), onTarget("cycles"), onTarget("plan_cycles_per_second")});
+            list.empty() ? "none" : list, b.is_object() ? n0(b["nesting"].get<double>()) : std::string("-"), bound("sense_reads"),
+            bound("action_calls"),
+            onTarget("stack_bytes", "max_stack_bytes"), onTarget("cycles", "max_cycles"),
+            onTarget("plan_cycles_per_second", nullptr)});
   }
   md << ck.str() << "\n";
   for (const PlanItem& p : c.plans) {

@@ -100,11 +100,10 @@ std::string triple(const Stats& s, int precision = 0) {
   return o.str();
 }
 
+}  // namespace
+
 // --- the plan as the robot receives it ------------------------------------------------
 
-// The command lines of a plan file: `//` comments cut, blank lines and names
-// lines (PELEM, RACTION, RSENSE: ignored by the planner) dropped, runs of
-// spaces and tabs made one space.
 std::vector<std::string> commandLines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
@@ -123,6 +122,8 @@ std::vector<std::string> commandLines(const std::string& text) {
   }
   return out;
 }
+
+namespace {
 
 struct Loaded {
   std::string planText;

@@ -2,6 +2,7 @@
 // or as SARIF 2.1.0 for CI code scanning.
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "check_target.h"
@@ -24,6 +25,9 @@ struct CheckOptions {
   std::string format = "text";
   bool strict = false;
   bool lenient = false;
+  // Worlds the bounds are measured in, to show how tight they are.
+  std::vector<std::string> scenarios;
+  int worlds = 8;
   // --target: host, or an AVR part whose bench firmware this build made.
   std::string target = "host";
   std::string firmware = INSTINCT_FIRMWARE_DIR;
@@ -31,9 +35,9 @@ struct CheckOptions {
 
 const char* severityWord(host::Severity s) { return s == host::Severity::Error ? "error" : "warning"; }
 
-std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bounds, host::PlanDesc& plan) {
+std::vector<host::Finding> findings(const CheckOptions& o, host::CheckRequest& rq, host::PlanBounds& bounds,
+                                    host::PlanDesc& plan) {
   host::Diagnostics diags;
-  host::CheckRequest rq;
   rq.planFile = o.plan;
   rq.idBits = o.ids;
   rq.lenient = o.lenient;
@@ -44,6 +48,16 @@ std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bou
   }
   return host::checkPlan(rq, &bounds, &plan);
 }
+
+constexpr int kWorldCycles = 300;
+
+// What the bounds were measured against.
+struct Measured {
+  host::MeasuredCycles host;
+  const TargetBounds* target = nullptr;
+};
+
+std::string times(double bound, double measured);
 
 std::string thousands(uint64_t v) {
   std::string s = std::to_string(v);
@@ -68,6 +82,12 @@ void printTargetText(const TargetBounds& t) {
             << " CEs and " << w.orPairs << " OR-group pairs, " << w.patterns << " action patterns), so at least "
             << thousands(static_cast<uint64_t>(t.rate())) << " plan cycles a second at " << t.frequency / 1000000
             << " MHz, callbacks excluded\n";
+  if (t.measuredScenarios)
+    std::cout << "  measured in simavr in " << t.measuredScenarios << " worlds (" << thousands(t.measuredCycles)
+              << " plan cycles): up to " << thousands(t.maxCycles) << " CPU cycles (bound "
+              << times(static_cast<double>(t.cycles), static_cast<double>(t.maxCycles)) << " that), stack up to "
+              << t.maxStack << " bytes with the monitor off and on ("
+              << times(t.stack.bytes, t.maxStack) << ")\n";
   const host::StepCosts& c = t.costs;
   std::cout << "  step costs measured in simavr (" << t.calibration.size() << " calibration cycles, "
             << t.firmware.substr(t.firmware.find_last_of('/') + 1) << "): cycle " << c.cycle << ", drive "
@@ -75,7 +95,7 @@ void printTargetText(const TargetBounds& t) {
             << c.competence << ", CE " << c.ce << ", OR pair " << c.orPair << ", pattern " << c.pattern << "\n";
 }
 
-void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b) {
+void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b, const Measured& m) {
   size_t errors = 0, warnings = 0;
   for (const host::Finding& f : fs) {
     const host::CheckRule* rule = host::findCheckRule(f.rule);
@@ -94,6 +114,12 @@ void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b) 
     std::cout << "bounds per plan cycle, any world: " << b.nesting << " nested competences and patterns, "
               << b.senseReads << " sense reads, " << b.actionCalls << " action call" << (b.actionCalls == 1 ? "" : "s")
               << "\n";
+  if (b.known && m.host.scenarios)
+    std::cout << "  measured on this host's core in " << m.host.scenarios << " worlds (" << thousands(m.host.cycles)
+              << " plan cycles): up to " << m.host.senseReads << " sense reads (bound "
+              << times(static_cast<double>(b.senseReads), static_cast<double>(m.host.senseReads)) << " that), "
+              << m.host.actionCalls << " action call" << (m.host.actionCalls == 1 ? "" : "s") << " ("
+              << times(static_cast<double>(b.actionCalls), static_cast<double>(m.host.actionCalls)) << ")\n";
 }
 
 nlohmann::ordered_json boundsJson(const host::PlanBounds& b) {
@@ -121,6 +147,13 @@ nlohmann::ordered_json targetJson(const TargetBounds& t) {
   j["step_costs"] = {{"cycle", c.cycle},       {"drive", c.drive}, {"sort_drive", c.sortDrive},
                      {"sort_pair", c.sortPair}, {"competence", c.competence}, {"ce", c.ce},
                      {"or_pair", c.orPair},     {"pattern", c.pattern}};
+  if (t.measuredScenarios)
+    j["measured"] = {{"worlds", t.measuredScenarios},
+                     {"cycles", t.measuredCycles},
+                     {"max_cycles", t.maxCycles},
+                     {"max_stack_bytes", t.maxStack}};
+  else
+    j["measured"] = t.measureError.empty() ? json(nullptr) : json(t.measureError);
   j["calibration_cycles"] = t.calibration.size();
   // Each calibration cycle, measured against what the step costs make of it.
   json cal = json::array();
@@ -148,7 +181,8 @@ nlohmann::ordered_json findingJson(const host::Finding& f) {
 }
 
 void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b,
-               const TargetBounds* t, int status) {
+               const Measured& m, int status) {
+  const TargetBounds* t = m.target;
   nlohmann::ordered_json j;
   j["plan"] = o.plan;
   j["names"] = o.names.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.names);
@@ -162,6 +196,11 @@ void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, cons
   j["errors"] = errors;
   j["warnings"] = warnings;
   j["bounds"] = boundsJson(b);
+  if (b.known)
+    j["bounds"]["measured"] = {{"worlds", m.host.scenarios},
+                               {"cycles", m.host.cycles},
+                               {"sense_reads", m.host.senseReads},
+                               {"action_calls", m.host.actionCalls}};
   j["target"] = t ? targetJson(*t) : nlohmann::ordered_json(o.target);
   j["exit_status"] = status;
   std::cout << j.dump(2) << "\n";
@@ -205,11 +244,59 @@ void printRules() {
     std::cout << r.code << ' ' << r.name << " (" << severityWord(r.severity) << "): " << r.summary << "\n";
 }
 
+// The worlds the bounds are measured in: the given scenarios, then the
+// random worlds. False (and a message) when a scenario cannot be read.
+bool measuringWorlds(const CheckOptions& o, const host::PlanDesc& plan, std::vector<host::Scenario>& out) {
+  for (const std::string& file : o.scenarios) {
+    host::Scenario s;
+    host::Diagnostics d;
+    if (!host::loadScenarioFile(file, o.ids, s, d)) {
+      for (const host::Diagnostic& x : d) std::cerr << x.str() << "\n";
+      return false;
+    }
+    out.push_back(s);
+  }
+  for (int seed = 1; seed <= o.worlds; ++seed) {
+    host::Scenario s;
+    host::Diagnostics d;
+    host::parseScenario(host::randomWorld(plan, static_cast<uint32_t>(seed), kWorldCycles), "random world", o.ids, s, d);
+    out.push_back(s);
+  }
+  return true;
+}
+
+std::string times(double bound, double measured) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  if (measured > 0) s << bound / measured << "x";
+  else s << "-";
+  return s.str();
+}
+
+// A measured value above its bound is a bug in the bound, reported as such.
+bool within(const char* what, double bound, double measured) {
+  if (measured <= bound) return true;
+  std::cerr << "instinct check: UNSOUND: a plan cycle measured " << measured << " " << what << ", above the bound "
+            << bound << "; please report it\n";
+  return false;
+}
+
 int check(const CheckOptions& o) {
+  host::CheckRequest rq;
   host::PlanBounds bounds;
   host::PlanDesc plan;
-  const std::vector<host::Finding> fs = findings(o, bounds, plan);
+  const std::vector<host::Finding> fs = findings(o, rq, bounds, plan);
   int status = host::checkExitStatus(fs, o.strict);
+  Measured m;
+  std::vector<host::Scenario> worlds;
+  if (bounds.known) {
+    if (!measuringWorlds(o, plan, worlds)) return 2;
+    m.host = host::measureOnHost(rq, worlds);
+    if (!within("sense reads", static_cast<double>(bounds.senseReads), static_cast<double>(m.host.senseReads)) ||
+        !within("action calls", static_cast<double>(bounds.actionCalls), static_cast<double>(m.host.actionCalls)))
+      status = 2;
+  }
   // The target's bounds need a well-formed plan; without them the check
   // did not do what it was asked, so it fails.
   std::unique_ptr<TargetBounds> target;
@@ -219,14 +306,22 @@ int check(const CheckOptions& o) {
       std::cerr << "instinct check: --target " << o.target << ": " << target->error
                 << "; build the firmware (avr-gcc) or pass --firmware DIR\n";
       status = 2;
+    } else if (!worlds.empty()) {
+      measureTarget(*target, commandLines(rq.planText), o.ids, worlds);
+      if (!target->measureError.empty())
+        std::cerr << "instinct check: --target " << o.target << ": not measured: " << target->measureError << "\n";
+      else if (!within("CPU cycles", static_cast<double>(target->cycles), static_cast<double>(target->maxCycles)) ||
+               !within("stack bytes", target->stack.bytes, target->maxStack))
+        status = 2;
     }
   }
+  m.target = target.get();
   if (o.format == "json") {
-    printJson(o, fs, bounds, target.get(), status);
+    printJson(o, fs, bounds, m, status);
   } else if (o.format == "sarif") {
     printSarif(fs);
   } else {
-    printText(fs, bounds);
+    printText(fs, bounds, m);
     if (target) printTargetText(*target);
   }
   return status;
@@ -252,6 +347,12 @@ void addCheck(CLI::App& app) {
                   "the bench firmware (frames from -fstack-usage, step costs measured in simavr)")
       ->check(CLI::IsMember({"host", "atmega2560", "atmega328p"}));
   cmd->add_option("--firmware", o->firmware, "folder of the bench firmware ELFs (AVR targets)");
+  cmd->add_option("--scenario", o->scenarios,
+                  "a world (SPEC §13 scenario) to measure the bounds in, to show how tight they are (repeatable)")
+      ->allow_extra_args(false)  // one file per --scenario: the plan may follow
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--worlds", o->worlds, "random worlds of 300 plan cycles to measure the bounds in (default 8)")
+      ->check(CLI::Range(0, 1000));
   cmd->add_flag("--rules", *listRules, "list every rule and exit");
   cmd->callback([o, listRules] {
     if (*listRules) {

@@ -298,6 +298,25 @@ std::vector<CalCase> calibrationCases() {
   return cases;
 }
 
+#if INSTINCT_BENCH_AVR
+avrbench::Session sessionFor(const TargetBounds& t, const host::Scenario& scn, int ids) {
+  avrbench::Session s;
+  s.mcu = t.target;
+  s.elf = t.firmware;
+  s.frequency = t.frequency;
+  std::set<uint16_t> senses, actions;
+  for (const host::Directive& d : scn.directives) {
+    if (d.type == host::Directive::Sense) senses.insert(static_cast<uint16_t>(d.a));
+    if (d.type == host::Directive::Action) actions.insert(static_cast<uint16_t>(d.a));
+  }
+  s.senseIds.assign(senses.begin(), senses.end());
+  s.actionIds.assign(actions.begin(), actions.end());
+  s.idBits = ids;
+  s.scenario = &scn;
+  return s;
+}
+#endif
+
 // --- from measurements to step costs -----------------------------------------
 
 uint32_t ceilDiv(int64_t num, int64_t den) {
@@ -386,20 +405,8 @@ TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target,
       t.error = "calibration " + c.series + ": bad scenario";
       return t;
     }
-    avrbench::Session s;
-    s.mcu = target;
-    s.elf = t.firmware;
-    s.frequency = t.frequency;
-    std::set<uint16_t> senses, actions;
-    for (const host::Directive& d : scn.directives) {
-      if (d.type == host::Directive::Sense) senses.insert(static_cast<uint16_t>(d.a));
-      if (d.type == host::Directive::Action) actions.insert(static_cast<uint16_t>(d.a));
-    }
-    s.senseIds.assign(senses.begin(), senses.end());
-    s.actionIds.assign(actions.begin(), actions.end());
-    s.idBits = ids;
+    avrbench::Session s = sessionFor(t, scn, ids);
     s.planLines = c.plan;
-    s.scenario = &scn;
     const avrbench::Run r = avrbench::run(s);
     if (!r.error.empty()) {
       t.error = "calibration " + c.series + " " + std::to_string(c.size) + ": " + r.error;
@@ -420,9 +427,34 @@ TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target,
   return t;
 }
 
+void measureTarget(TargetBounds& t, const std::vector<std::string>& planLines, int ids,
+                   const std::vector<host::Scenario>& scenarios) {
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    for (int events = 0; events < (i == 0 ? 2 : 1); ++events) {
+      avrbench::Session s = sessionFor(t, scenarios[i], ids);
+      s.planLines = planLines;
+      s.events = events != 0;
+      const avrbench::Run r = avrbench::run(s);
+      if (!r.error.empty()) {
+        t.measureError = r.error;
+        return;
+      }
+      for (uint32_t b : r.stack) t.maxStack = std::max(t.maxStack, b);
+      if (events) continue;  // the monitor's own cycles are not in the cycle bound
+      for (uint64_t c : r.net) t.maxCycles = std::max(t.maxCycles, c);
+      t.measuredCycles += r.net.size();
+    }
+    ++t.measuredScenarios;
+  }
+}
+
 #else
 
 bool haveAvrTargets() { return false; }
+
+void measureTarget(TargetBounds& t, const std::vector<std::string>&, int, const std::vector<host::Scenario>&) {
+  t.measureError = "no simavr harness in this build";
+}
 
 TargetBounds targetBounds(const host::PlanDesc&, const std::string& target, int, const std::string&) {
   TargetBounds t;

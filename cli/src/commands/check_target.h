@@ -38,6 +38,13 @@ struct TargetBounds {
   uint64_t cycles = 0;   // its cost
   uint32_t frequency = 16000000;
   double rate() const { return cycles ? static_cast<double>(frequency) / static_cast<double>(cycles) : 0; }
+
+  // measureTarget: the bench firmware under scenarios, against the bounds.
+  std::string measureError;      // empty when measured
+  size_t measuredScenarios = 0;
+  uint64_t measuredCycles = 0;    // plan cycles run
+  uint64_t maxCycles = 0;         // the costliest, outside the callbacks, monitor off
+  uint32_t maxStack = 0;          // the deepest, monitor off and (first scenario) on
 };
 
 // Whether this build can measure AVR targets (the simavr harness is in).
@@ -47,5 +54,11 @@ bool haveAvrTargets();
 // firmware in firmwareDir (bench-ram-id<ids>-<target>.elf).
 TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target, int ids,
                           const std::string& firmwareDir);
+
+// Runs the plan (its command lines, as the firmware takes them) under each
+// scenario on the bench firmware of t, monitor off, and the first with
+// every event on too, for the stack; fills t's measured figures.
+void measureTarget(TargetBounds& t, const std::vector<std::string>& planLines, int ids,
+                   const std::vector<host::Scenario>& scenarios);
 
 }  // namespace instinct::cli

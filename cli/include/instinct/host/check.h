@@ -9,6 +9,7 @@
 
 #include "instinct/host/diagnostic.h"
 #include "instinct/host/plan_desc.h"
+#include "instinct/host/scenario.h"
 
 namespace instinct::host {
 
@@ -106,6 +107,18 @@ struct CycleWork {
 // Returns the cost; `work` (if given) gets its step counts.
 uint64_t worstCycleCost(const PlanDesc& plan, const StepCosts& costs, CycleWork* work = nullptr);
 
+// A random world for a plan, as a scenario (SPEC §13): each cycle some of
+// the plan's senses take a value at or either side of a threshold or band
+// edge of the plan's, now and then an action's outcome changes (any of the
+// four) and the timers tick. The text depends on the arguments alone.
+std::string randomWorld(const PlanDesc& plan, uint32_t seed, int cycles);
+
+// The most one plan cycle of the core did on this host under the scenarios.
+struct MeasuredCycles {
+  size_t scenarios = 0;
+  uint64_t cycles = 0;
+  size_t senseReads = 0, actionCalls = 0;
+};
 // What `instinct check` reads: the plan's text and, optionally, a names
 // file's.
 struct CheckRequest {
@@ -120,6 +133,9 @@ struct CheckRequest {
 // then, when the plan is well formed, analysePlan's warnings (and, given
 // bounds, its planBounds; given plan, the plan's description).
 std::vector<Finding> checkPlan(const CheckRequest& request, PlanBounds* bounds = nullptr, PlanDesc* plan = nullptr);
+
+// Runs the request's plan (it must load) under each scenario on the core.
+MeasuredCycles measureOnHost(const CheckRequest& request, const std::vector<Scenario>& scenarios);
 
 // The exit status of `instinct check`: 2 with an error, 1 with a warning
 // under strict, else 0.

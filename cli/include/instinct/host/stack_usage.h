@@ -32,7 +32,7 @@ StackGraph readStackGraph(const std::string& elfPath);
 struct StackBound {
   std::string error;  // empty when bounded
   uint32_t bytes = 0;  // the deepest chain of frames from the root, plus an indirect call's return address
-  std::vector<std::string> chain;  // demangled names along it, root first ("(indirect call)" last if so)
+  std::vector<std::string> chain;  // "name bytes" along it, root first ("(indirect call) N" last if so)
 };
 
 // The most stack a call of the function whose demangled name starts with
