@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <sstream>
 
 #include <avr_uart.h>
@@ -81,6 +82,17 @@ std::vector<ElfFunction> codeSymbols(std::vector<RawSymbol> raw, size_t text, ui
 }
 
 }  // namespace
+
+void setScenario(Session& s, const host::Scenario& scenario) {
+  std::set<uint16_t> senses, actions;
+  for (const host::Directive& d : scenario.directives) {
+    if (d.type == host::Directive::Sense) senses.insert(static_cast<uint16_t>(d.a));
+    if (d.type == host::Directive::Action) actions.insert(static_cast<uint16_t>(d.a));
+  }
+  s.senseIds.assign(senses.begin(), senses.end());
+  s.actionIds.assign(actions.begin(), actions.end());
+  s.scenario = &scenario;
+}
 
 void merge(Profile& into, const Profile& from) {
   into.cycles += from.cycles;

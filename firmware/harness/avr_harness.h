@@ -65,6 +65,10 @@ struct Session {
   uint64_t maxCycles = 8000000000ull;  // 500 s of a 16 MHz part
 };
 
+// Sets the session's scenario and its world: every sense and action ID the
+// scenario names.
+void setScenario(Session& s, const host::Scenario& scenario);
+
 // One function's share of a phase (plan cycles, the load, processTimers),
 // callbacks excluded as in the net figure: each instruction's cycles go to
 // the function its address is in.

@@ -480,20 +480,13 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     s.mcu = o.target;
     s.elf = elf;
     s.frequency = kFcpu;
-    std::set<uint16_t> senses, actions;
-    for (const host::Directive& d : sc.directives) {
-      if (d.type == host::Directive::Sense) senses.insert(static_cast<uint16_t>(d.a));
-      if (d.type == host::Directive::Action) actions.insert(static_cast<uint16_t>(d.a));
-    }
-    s.senseIds.assign(senses.begin(), senses.end());
-    s.actionIds.assign(actions.begin(), actions.end());
+    avrbench::setScenario(s, sc);
     s.imageBuild = store == "image";
     s.idBits = o.ids;
     if (s.imageBuild)
       s.image = image;
     else
       s.planLines = l.lines;
-    s.scenario = &sc;
     s.events = o.events;
     s.profile = o.profile;
     avrbench::Run r = avrbench::run(s);

@@ -89,6 +89,14 @@ host::CycleWork work(uint64_t drives, uint64_t competences = 0, uint64_t ces = 0
   return w;
 }
 
+// A case whose cycles [from, to) all do the same steps.
+void addCase(std::vector<CalCase>& cases, const std::string& series, size_t size, const CalPlan& p,
+             const std::string& scenario, size_t from, size_t to, const host::CycleWork& w) {
+  CalCase c{series, size, p.lines(), scenario, {}};
+  for (size_t k = from; k < to; ++k) c.measure.push_back({k, w});
+  cases.push_back(c);
+}
+
 std::string repeat(const std::string& s, size_t n) {
   std::string out;
   for (size_t i = 0; i < n; ++i) out += s;
@@ -189,13 +197,8 @@ std::vector<CalCase> calibrationCases() {
             p.ce(comp, win, prio, 0, lastFails ? FL : TR);
         }
         p.drive(comp, 5);
-        CalCase c;
-        c.series = std::string("competence/") + (useOr ? "or" : "and") + (lastFails ? "-fails" : "-entry");
-        c.size = m;
-        c.plan = p.lines();
-        c.scenario = "cycle 5\n";
-        for (size_t k = 1; k < 5; ++k) c.measure.push_back({k, work(0, 1, m)});
-        cases.push_back(c);
+        addCase(cases, std::string("competence/") + (useOr ? "or" : "and") + (lastFails ? "-fails" : "-entry"), m, p,
+                "cycle 5\n", 1, 5, work(0, 1, m));
       }
     }
   }
@@ -207,13 +210,8 @@ std::vector<CalCase> calibrationCases() {
     const uint32_t comp = p.competence(true);
     for (size_t i = 0; i < m; ++i) p.ce(comp, act, 5, 1, GT, 100);
     p.drive(comp, 5);
-    CalCase c;
-    c.series = "competence/or-resume";
-    c.size = m;
-    c.plan = p.lines();
-    c.scenario = "action 2 P\nsense 1 200\ncycle 2\nsense 1 0\ncycle 1\n";
-    c.measure.push_back({2, work(0, 1, m, m * m)});
-    cases.push_back(c);
+    addCase(cases, "competence/or-resume", m, p, "action 2 P\nsense 1 200\ncycle 2\nsense 1 0\ncycle 1\n", 2, 3,
+            work(0, 1, m, m * m));
   }
   // Nests: competences in competences, patterns in patterns.
   for (size_t d = 1; d <= 6; ++d) {
@@ -225,13 +223,7 @@ std::vector<CalCase> calibrationCases() {
       child = comp;
     }
     p.drive(child, 5);
-    CalCase c;
-    c.series = "nest/competence";
-    c.size = d;
-    c.plan = p.lines();
-    c.scenario = "cycle 4\n";
-    for (size_t k = 1; k < 4; ++k) c.measure.push_back({k, work(0, d, d)});
-    cases.push_back(c);
+    addCase(cases, "nest/competence", d, p, "cycle 4\n", 1, 4, work(0, d, d));
   }
   for (size_t d = 1; d <= 6; ++d) {
     CalPlan p;
@@ -243,13 +235,7 @@ std::vector<CalCase> calibrationCases() {
       child = ap;
     }
     p.drive(child, 5);
-    CalCase c;
-    c.series = "nest/pattern";
-    c.size = d;
-    c.plan = p.lines();
-    c.scenario = "cycle 8\n";
-    for (size_t k = 1; k < 8; ++k) c.measure.push_back({k, work(0, 0, 0, 0, d)});
-    cases.push_back(c);
+    addCase(cases, "nest/pattern", d, p, "cycle 8\n", 1, 8, work(0, 0, 0, 0, d));
   }
   // Paths that cost no more per step but may cost more once: retries, an
   // action pattern's ERROR (an element of order MAX), a drive interrupted
@@ -260,9 +246,7 @@ std::vector<CalCase> calibrationCases() {
     const uint32_t comp = p.competence(false);
     p.ce(comp, act, 1, 0, TR, 0, 0, 0, 3);
     p.drive(comp, 5);
-    CalCase c{"misc/retry", 1, p.lines(), "action 3 F\ncycle 6\n", {}};
-    for (size_t k = 1; k < 6; ++k) c.measure.push_back({k, work(0, 1, 1)});
-    cases.push_back(c);
+    addCase(cases, "misc/retry", 1, p, "action 3 F\ncycle 6\n", 1, 6, work(0, 1, 1));
   }
   {
     CalPlan p;
@@ -272,9 +256,7 @@ std::vector<CalCase> calibrationCases() {
     p.ce(comp, act, 2);
     p.ce(comp, act, 1);
     p.drive(comp, 5);
-    CalCase c{"misc/or-fail", 3, p.lines(), "action 3 F\ncycle 6\n", {}};
-    for (size_t k = 1; k < 6; ++k) c.measure.push_back({k, work(0, 1, 3, 6)});
-    cases.push_back(c);
+    addCase(cases, "misc/or-fail", 3, p, "action 3 F\ncycle 6\n", 1, 6, work(0, 1, 3, 6));
   }
   {
     CalPlan p;
@@ -282,18 +264,14 @@ std::vector<CalCase> calibrationCases() {
     const uint32_t ap = p.pattern();
     p.ape(ap, act, 255);
     p.drive(ap, 5);
-    CalCase c{"misc/pattern-error", 1, p.lines(), "cycle 3\n", {}};
-    for (size_t k = 1; k < 3; ++k) c.measure.push_back({k, work(0, 0, 0, 0, 1)});
-    cases.push_back(c);
+    addCase(cases, "misc/pattern-error", 1, p, "cycle 3\n", 1, 3, work(0, 0, 0, 0, 1));
   }
   {
     CalPlan p;
     const uint32_t slow = p.action(4), quick = p.action(5);
     p.drive(slow, 1);
     p.drive(quick, 9, 1, GT, 100);
-    CalCase c{"misc/interrupt", 2, p.lines(), "action 4 P\ncycle 2\nsense 1 200\ncycle 2\nsense 1 0\ncycle 2\n", {}};
-    for (size_t k = 1; k < 6; ++k) c.measure.push_back({k, work(1)});
-    cases.push_back(c);
+    addCase(cases, "misc/interrupt", 2, p, "action 4 P\ncycle 2\nsense 1 200\ncycle 2\nsense 1 0\ncycle 2\n", 1, 6, work(1));
   }
   return cases;
 }
@@ -304,15 +282,8 @@ avrbench::Session sessionFor(const TargetBounds& t, const host::Scenario& scn, i
   s.mcu = t.target;
   s.elf = t.firmware;
   s.frequency = t.frequency;
-  std::set<uint16_t> senses, actions;
-  for (const host::Directive& d : scn.directives) {
-    if (d.type == host::Directive::Sense) senses.insert(static_cast<uint16_t>(d.a));
-    if (d.type == host::Directive::Action) actions.insert(static_cast<uint16_t>(d.a));
-  }
-  s.senseIds.assign(senses.begin(), senses.end());
-  s.actionIds.assign(actions.begin(), actions.end());
   s.idBits = ids;
-  s.scenario = &scn;
+  avrbench::setScenario(s, scn);
   return s;
 }
 #endif
