@@ -106,7 +106,7 @@ TEST(CheckTarget, NoMeasuredCycleOrStackExceedsTheBoundsOnAnyBundledPlan) {
     }
     std::vector<std::string> scenarios;
     for (const fs::path& s : bp.scenarios) scenarios.push_back(s.string());
-    for (uint32_t seed = 1; seed <= 6; ++seed) {
+    for (uint32_t seed = 1; seed <= 10; ++seed) {
       const fs::path f = tmp / (bp.file.stem().string() + "-" + std::to_string(seed) + ".scn");
       // Not check's own worlds (seeds 1..8): others.
       std::ofstream(f) << randomWorld(desc, 1000u + seed, 300);
