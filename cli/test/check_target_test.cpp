@@ -114,12 +114,18 @@ TEST(CheckTarget, NoMeasuredCycleOrStackExceedsTheBoundsOnAnyBundledPlan) {
     }
     std::string scnArgs;
     for (const std::string& s : scenarios) scnArgs += " --scenario " + shellQuote(s);
-    // Each part at the plan's width; the project's own plans on the 2560
-    // with 16-bit IDs too (its own firmware, its own calibration).
-    std::vector<std::pair<std::string, int>> runs = {{kTargets[0], ids}, {kTargets[1], ids}};
-    if (ids == 8 && bp.file.parent_path() == fs::path(INSTINCT_PLANS)) runs.push_back({kTargets[0], 16});
-    for (const auto& [target, width] : runs) {
-      const std::string common = " --target " + target + " --ids " + std::to_string(width) +
+    // Each part at the plan's width, the plan built in RAM; on the 2560 the
+    // plan's image in flash too, and the project's own plans with 16-bit IDs
+    // (each its own firmware, its own calibration).
+    struct Run {
+      std::string target;
+      int width;
+      std::string engine;
+    };
+    std::vector<Run> runs = {{kTargets[0], ids, "core"}, {kTargets[1], ids, "core"}, {kTargets[0], ids, "image"}};
+    if (ids == 8 && bp.file.parent_path() == fs::path(INSTINCT_PLANS)) runs.push_back({kTargets[0], 16, "core"});
+    for (const auto& [target, width, engine] : runs) {
+      const std::string common = " --target " + target + " --engine " + engine + " --ids " + std::to_string(width) +
                                  " --firmware " + shellQuote(firmwareDir()) + " --format json";
       const nlohmann::json check = runJson(exe + " check " + shellQuote(plan) + common);
       ASSERT_TRUE(check.is_object()) << plan << " " << target;
@@ -147,7 +153,7 @@ TEST(CheckTarget, NoMeasuredCycleOrStackExceedsTheBoundsOnAnyBundledPlan) {
       EXPECT_LE(maxStack, stackBound) << plan << " on " << target;
       std::ostringstream line;
       line.precision(2);
-      line << std::fixed << "[ tight ] " << bp.file.filename().string() << " on " << target << " (ids " << width
+      line << std::fixed << "[ tight ] " << bp.file.filename().string() << " on " << target << " (" << engine << ", ids " << width
            << ", " << bench["cycles"] << " cycles of " << scenarios.size() << " scenarios): CPU cycles bound "
            << cycleBound << ", largest measured " << maxCycles << " (x"
            << static_cast<double>(cycleBound) / static_cast<double>(std::max<uint64_t>(maxCycles, 1))

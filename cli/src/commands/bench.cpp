@@ -100,7 +100,21 @@ std::string triple(const Stats& s, int precision = 0) {
   return o.str();
 }
 
+template <class Id>
+std::vector<uint8_t> imageWith(const std::string& text, const std::string& file) {
+  host::Diagnostics diags;
+  host::HostPlanner<Id> hp;
+  if (!hp.loadText(text, file, false, diags)) return {};
+  std::vector<uint8_t> image(imageBytes(hp.core().counts()));
+  image.resize(writeImage(hp.core(), image.data(), image.size()));
+  return image;
+}
+
 }  // namespace
+
+std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids) {
+  return ids == 16 ? imageWith<uint16_t>(text, file) : imageWith<uint8_t>(text, file);
+}
 
 // --- the plan as the robot receives it ------------------------------------------------
 
@@ -172,12 +186,7 @@ std::string referenceTrace(const BenchOptions& o, const Loaded& l, const host::S
 
 template <class Id>
 std::vector<uint8_t> planImage(const BenchOptions& o, const Loaded& l) {
-  host::Diagnostics diags;
-  host::HostPlanner<Id> hp;
-  hp.loadText(l.planText, o.plan, false, diags);
-  std::vector<uint8_t> image(imageBytes(hp.core().counts()));
-  image.resize(writeImage(hp.core(), image.data(), image.size()));
-  return image;
+  return planImageOf(l.planText, o.plan, IdTraits<Id>::kBits);
 }
 
 struct Report {

@@ -30,6 +30,7 @@ struct CheckOptions {
   int worlds = 8;
   // --target: host, or an AVR part whose bench firmware this build made.
   std::string target = "host";
+  std::string engine = "core";
   std::string firmware = INSTINCT_FIRMWARE_DIR;
 };
 
@@ -131,6 +132,7 @@ nlohmann::ordered_json targetJson(const TargetBounds& t) {
   using json = nlohmann::ordered_json;
   json j;
   j["target"] = t.target;
+  j["engine"] = t.engine;
   j["firmware"] = t.firmware;
   j["error"] = t.error.empty() ? json(nullptr) : json(t.error);
   j["stack_bytes"] = t.stack.error.empty() ? json(t.stack.bytes) : json(nullptr);
@@ -301,13 +303,13 @@ int check(const CheckOptions& o) {
   // did not do what it was asked, so it fails.
   std::unique_ptr<TargetBounds> target;
   if (o.target != "host" && bounds.known) {
-    target = std::make_unique<TargetBounds>(targetBounds(plan, o.target, o.ids, o.firmware));
+    target = std::make_unique<TargetBounds>(targetBounds(plan, o.target, o.engine, o.ids, o.firmware));
     if (!target->error.empty()) {
       std::cerr << "instinct check: --target " << o.target << ": " << target->error
                 << "; build the firmware (avr-gcc) or pass --firmware DIR\n";
       status = 2;
     } else if (!worlds.empty()) {
-      measureTarget(*target, commandLines(rq.planText), o.ids, worlds);
+      measureTarget(*target, rq.planText, o.ids, worlds);
       if (!target->measureError.empty())
         std::cerr << "instinct check: --target " << o.target << ": not measured: " << target->measureError << "\n";
       else if (!within("CPU cycles", static_cast<double>(target->cycles), static_cast<double>(target->maxCycles)) ||
@@ -346,6 +348,10 @@ void addCheck(CLI::App& app) {
                   "host, or an AVR part: then also the worst-case stack and CPU cycles of a plan cycle there, from "
                   "the bench firmware (frames from -fstack-usage, step costs measured in simavr)")
       ->check(CLI::IsMember({"host", "atmega2560", "atmega328p"}));
+  cmd->add_option("--engine", o->engine,
+                  "with --target: core (the plan built in RAM from its text, as the R5 robot took it) or image "
+                  "(its binary image in flash)")
+      ->check(CLI::IsMember({"core", "image"}));
   cmd->add_option("--firmware", o->firmware, "folder of the bench firmware ELFs (AVR targets)");
   cmd->add_option("--scenario", o->scenarios,
                   "a world (SPEC §13 scenario) to measure the bounds in, to show how tight they are (repeatable)")

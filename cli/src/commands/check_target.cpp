@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "commands.h"
 #include "instinct/host/scenario.h"
 #if INSTINCT_BENCH_AVR
 #include "avr_harness.h"
@@ -277,8 +278,15 @@ std::vector<CalCase> calibrationCases() {
 }
 
 #if INSTINCT_BENCH_AVR
-avrbench::Session sessionFor(const TargetBounds& t, const host::Scenario& scn, int ids) {
+// A session of t's firmware running the plan of `text` (its command lines,
+// or for the image engine its image) under scn.
+avrbench::Session sessionFor(const TargetBounds& t, const std::string& text, const host::Scenario& scn, int ids) {
   avrbench::Session s;
+  s.imageBuild = t.engine == "image";
+  if (s.imageBuild)
+    s.image = planImageOf(text, "plan", ids);
+  else
+    s.planLines = commandLines(text);
   s.mcu = t.target;
   s.elf = t.firmware;
   s.frequency = t.frequency;
@@ -352,11 +360,13 @@ host::StepCosts fitCosts(const std::vector<CalibrationPoint>& pts) {
 
 bool haveAvrTargets() { return true; }
 
-TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target, int ids,
+TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target, const std::string& engine, int ids,
                           const std::string& firmwareDir) {
   TargetBounds t;
   t.target = target;
-  t.firmware = firmwareDir + "/bench-ram-id" + std::to_string(ids) + "-" + target + ".elf";
+  t.engine = engine;
+  t.firmware = firmwareDir + "/bench-" + (engine == "image" ? "image" : "ram") + "-id" + std::to_string(ids) + "-" +
+               target + ".elf";
   // Parts with more than 128 KB of flash push a 3-byte return address.
   const uint32_t pcBytes = target == "atmega2560" ? 3 : 2;
   // runPlanOnce: the firmware's out-of-line call of runPlan. runPlan checks
@@ -376,9 +386,9 @@ TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target,
       t.error = "calibration " + c.series + ": bad scenario";
       return t;
     }
-    avrbench::Session s = sessionFor(t, scn, ids);
-    s.planLines = c.plan;
-    const avrbench::Run r = avrbench::run(s);
+    std::string text;
+    for (const std::string& l : c.plan) text += l + "\n";
+    const avrbench::Run r = avrbench::run(sessionFor(t, text, scn, ids));
     if (!r.error.empty()) {
       t.error = "calibration " + c.series + " " + std::to_string(c.size) + ": " + r.error;
       return t;
@@ -398,12 +408,10 @@ TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target,
   return t;
 }
 
-void measureTarget(TargetBounds& t, const std::vector<std::string>& planLines, int ids,
-                   const std::vector<host::Scenario>& scenarios) {
+void measureTarget(TargetBounds& t, const std::string& planText, int ids, const std::vector<host::Scenario>& scenarios) {
   for (size_t i = 0; i < scenarios.size(); ++i) {
     for (int events = 0; events < (i == 0 ? 2 : 1); ++events) {
-      avrbench::Session s = sessionFor(t, scenarios[i], ids);
-      s.planLines = planLines;
+      avrbench::Session s = sessionFor(t, planText, scenarios[i], ids);
       s.events = events != 0;
       const avrbench::Run r = avrbench::run(s);
       if (!r.error.empty()) {
@@ -423,11 +431,12 @@ void measureTarget(TargetBounds& t, const std::vector<std::string>& planLines, i
 
 bool haveAvrTargets() { return false; }
 
-void measureTarget(TargetBounds& t, const std::vector<std::string>&, int, const std::vector<host::Scenario>&) {
+void measureTarget(TargetBounds& t, const std::string&, int, const std::vector<host::Scenario>&) {
   t.measureError = "no simavr harness in this build";
 }
 
-TargetBounds targetBounds(const host::PlanDesc&, const std::string& target, int, const std::string&) {
+TargetBounds targetBounds(const host::PlanDesc&, const std::string& target, const std::string&, int,
+                          const std::string&) {
   TargetBounds t;
   t.target = target;
   t.error = "no simavr harness in this build (libsimavr-dev, libelf-dev)";

@@ -28,6 +28,7 @@ struct CalibrationPoint {
 
 struct TargetBounds {
   std::string target;   // atmega2560, atmega328p
+  std::string engine = "core";  // core: the plan built in RAM from its text; image: its binary image in flash
   std::string error;    // empty when both bounds are known
   std::string firmware; // the ELF measured
   host::StackBound stack;
@@ -51,14 +52,14 @@ struct TargetBounds {
 bool haveAvrTargets();
 
 // The bounds of `plan` on `target` with `ids`-bit IDs, from the bench
-// firmware in firmwareDir (bench-ram-id<ids>-<target>.elf).
-TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target, int ids,
+// firmware in firmwareDir (bench-ram-id<ids>-<target>.elf, or with engine
+// "image" bench-image-...).
+TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target, const std::string& engine, int ids,
                           const std::string& firmwareDir);
 
-// Runs the plan (its command lines, as the firmware takes them) under each
-// scenario on the bench firmware of t, monitor off, and the first with
-// every event on too, for the stack; fills t's measured figures.
-void measureTarget(TargetBounds& t, const std::vector<std::string>& planLines, int ids,
-                   const std::vector<host::Scenario>& scenarios);
+// Runs the plan (given as its text) under each scenario on the bench
+// firmware of t, monitor off, and the first with every event on too, for
+// the stack; fills t's measured figures.
+void measureTarget(TargetBounds& t, const std::string& planText, int ids, const std::vector<host::Scenario>& scenarios);
 
 }  // namespace instinct::cli

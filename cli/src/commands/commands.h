@@ -1,5 +1,6 @@
 #pragma once
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,10 @@ void addCheck(CLI::App& app);
 // `//` comments cut, blank lines and names lines (PELEM, RACTION, RSENSE:
 // ignored by the planner) dropped, runs of spaces and tabs made one space.
 std::vector<std::string> commandLines(const std::string& text);
+
+// The binary plan image (image.h) of a plan's text, as the image firmware
+// takes it; empty when the plan does not load.
+std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids);
 
 // The exit status the chosen subcommand set.
 int exitCode();
