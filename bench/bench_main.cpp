@@ -77,7 +77,7 @@ bool readText(const PlanEntry& e, std::string& text, std::string& error) {
     return true;
   }
   host::Diagnostics d;
-  if (host::readFile(e.file, text, d)) return true;
+  if (host::readPlanFile(e.file, text, d)) return true;
   error = d.empty() ? "cannot read " + e.file : d.front().str();
   return false;
 }

@@ -12,6 +12,7 @@ add_library(instinct_host STATIC
 target_include_directories(instinct_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(instinct_host PUBLIC instinct_core)
 instinct_warnings(instinct_host)
+include(dia.cmake)  # iVDL drawings (Dia) in and out, plan diagrams (Graphviz)
 
 add_executable(instinct
   src/main.cpp
@@ -19,7 +20,8 @@ add_executable(instinct
   src/commands/info.cpp
   src/commands/bench.cpp
   src/commands/check.cpp
-  src/commands/check_target.cpp)
+  src/commands/check_target.cpp
+  src/commands/dia.cpp)
 # instinct_model (model/) is defined after this folder; CMake resolves the
 # name when it generates the build.
 target_link_libraries(instinct PRIVATE instinct_host instinct_model CLI11::CLI11)

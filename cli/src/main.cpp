@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   instinct::cli::addInfo(app);
   instinct::cli::addBench(app);
   instinct::cli::addCheck(app);
+  instinct::cli::addDia(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();
 }

@@ -366,7 +366,7 @@ const std::vector<std::string>& HostPlanner<Id>::output() const { return store_-
 template <class Id>
 bool HostPlanner<Id>::loadFile(const std::string& path, bool lenient, Diagnostics& diags) {
   std::string text;
-  if (!readFile(path, text, diags)) return false;
+  if (!readPlanFile(path, text, diags, lenient)) return false;
   return loadText(text, path, lenient, diags);
 }
 

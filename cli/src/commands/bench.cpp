@@ -134,7 +134,7 @@ template <class Id>
 bool load(const BenchOptions& o, Loaded& l) {
   host::Diagnostics diags;
   host::HostPlanner<Id> p;
-  bool ok = host::readFile(o.plan, l.planText, diags) && p.loadText(l.planText, o.plan, false, diags);
+  bool ok = host::readPlanFile(o.plan, l.planText, diags) && p.loadText(l.planText, o.plan, false, diags);
   l.scenarios.resize(o.scenarios.size());
   for (size_t i = 0; i < o.scenarios.size(); ++i)
     ok = host::loadScenarioFile(o.scenarios[i], IdTraits<Id>::kBits, l.scenarios[i], diags) && ok;

@@ -37,7 +37,7 @@ std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bou
   rq.planFile = o.plan;
   rq.idBits = o.ids;
   rq.lenient = o.lenient;
-  if (!host::readFile(o.plan, rq.planText, diags)) return host::findingsOf(diags);
+  if (!host::readPlanFile(o.plan, rq.planText, diags, o.lenient)) return host::findingsOf(diags);
   if (!o.names.empty()) {
     if (!host::readFile(o.names, rq.namesText, diags)) return host::findingsOf(diags);
     rq.namesFile = o.names;

@@ -7,6 +7,7 @@ void addRun(CLI::App& app);
 void addInfo(CLI::App& app);
 void addBench(CLI::App& app);
 void addCheck(CLI::App& app);
+void addDia(CLI::App& app);  // import, export, draw
 
 // The exit status the chosen subcommand set.
 int exitCode();

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "instinct/commands.h"
+#include "instinct/host/dia.h"  // readPlanFile: .inst or .dia
 #include "instinct/host/diagnostic.h"
 #include "instinct/host/plan_desc.h"
 

@@ -1,0 +1,80 @@
+// instinct import / export / draw: iVDL drawings (Dia) to plan text and
+// back, and plan diagrams (Graphviz) with an optional coverage map.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "instinct/host/dia.h"
+#include "instinct/host/plan_file.h"
+
+namespace instinct::cli {
+
+namespace {
+
+// Writes text to path through a temporary file beside it, so that a failure
+// leaves no partial output; "" or "-" is standard output.
+bool writeOutput(const std::string& path, const std::string& text) {
+  if (path.empty() || path == "-") {
+    std::cout << text;
+    return static_cast<bool>(std::cout);
+  }
+  const std::string tmp = path + ".tmp-instinct";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) {
+      std::cerr << path << ": cannot write the file\n";
+      std::remove(tmp.c_str());
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::cerr << path << ": cannot write the file (" << ec.message() << ")\n";
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+void printDiags(const host::Diagnostics& diags) {
+  for (const host::Diagnostic& d : diags) std::cerr << d.str() << "\n";
+}
+
+struct ImportOptions {
+  std::string drawing, out;
+  bool lenient = false;
+};
+
+int runImport(const ImportOptions& o) {
+  host::Diagnostics diags;
+  std::string bytes, text;
+  if (!host::readFile(o.drawing, bytes, diags)) {
+    printDiags(diags);
+    return 1;
+  }
+  const bool ok = host::importDia(bytes, o.drawing, o.lenient, text, diags);
+  printDiags(diags);
+  if (!ok) return 1;
+  return writeOutput(o.out, text) ? 0 : 1;
+}
+
+}  // namespace
+
+void addDia(CLI::App& app) {
+  auto im = std::make_shared<ImportOptions>();
+  CLI::App* imp = app.add_subcommand("import", "Convert an iVDL drawing (Dia file) into plan text with its names");
+  imp->add_option("drawing", im->drawing, "drawing (.dia, gzip-compressed or plain XML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  imp->add_option("-o,--output", im->out, "plan file to write (default: standard output)");
+  imp->add_flag("--lenient", im->lenient,
+                "write what the 2016 Dia export wrote where the drawing is wrong, with a warning for each");
+  imp->callback([im] { setExitCode(runImport(*im)); });
+}
+
+}  // namespace instinct::cli

@@ -1,0 +1,378 @@
+// iVDL drawings (Dia files): `instinct import` against the 2016 exports of
+// the corpus drawings, its refusals (each naming the Dia object) and
+// --lenient, and `.dia` files wherever a plan is read.
+#include <gtest/gtest.h>
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "instinct/host/dia.h"
+#include "instinct/host/plan_file.h"
+#include "shell_run.h"
+
+using namespace instinct;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kCorpus = INSTINCT_SHARED_PLANS;
+const fs::path kPlans = INSTINCT_PLANS;
+const std::string kExe = INSTINCT_EXE;
+
+#define REQUIRE_CORPUS()                                                                                     \
+  do {                                                                                                       \
+    if (!fs::is_directory(kCorpus))                                                                          \
+      GTEST_SKIP() << "the plan corpus folder " << kCorpus.string() << " is absent: corpus tests skipped"; \
+  } while (0)
+
+// A small drawing, objects in the order they are added.
+class Drawing {
+ public:
+  using Attrs = std::vector<std::pair<std::string, std::string>>;
+  Drawing& cls(const std::string& id, const std::string& stereotype, const std::string& name, const Attrs& attrs = {},
+               const std::string& comment = "", const std::vector<std::string>& attrComments = {}) {
+    body_ += "    <dia:object type=\"UML - Class\" version=\"0\" id=\"" + id + "\">\n";
+    body_ += str("name", name) + str("stereotype", stereotype) + str("comment", comment);
+    body_ += "      <dia:attribute name=\"attributes\">\n";
+    for (size_t i = 0; i < attrs.size(); ++i) {
+      body_ += "        <dia:composite type=\"umlattribute\">\n";
+      body_ += str("name", attrs[i].first) + str("value", attrs[i].second) +
+               str("comment", i < attrComments.size() ? attrComments[i] : "");
+      body_ += "        </dia:composite>\n";
+    }
+    body_ += "      </dia:attribute>\n    </dia:object>\n";
+    return *this;
+  }
+  Drawing& link(const std::string& id, const std::string& from, const std::string& to) {
+    body_ += "    <dia:object type=\"UML - Association\" version=\"2\" id=\"" + id + "\">\n      <dia:connections>\n";
+    if (!from.empty()) body_ += "        <dia:connection handle=\"0\" to=\"" + from + "\" connection=\"6\"/>\n";
+    if (!to.empty()) body_ += "        <dia:connection handle=\"1\" to=\"" + to + "\" connection=\"1\"/>\n";
+    body_ += "      </dia:connections>\n    </dia:object>\n";
+    return *this;
+  }
+  std::string xml() const {
+    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+           "<dia:diagram xmlns:dia=\"http://www.lysator.liu.se/~alla/dia/\">\n"
+           "  <dia:layer name=\"Background\" visible=\"true\" active=\"true\">\n" +
+           body_ + "  </dia:layer>\n</dia:diagram>\n";
+  }
+
+ private:
+  std::string body_;
+  static std::string esc(const std::string& s) {
+    std::string o;
+    for (char c : s) o += c == '<' ? "&lt;" : c == '&' ? "&amp;" : c == '>' ? "&gt;" : std::string(1, c);
+    return o;
+  }
+  static std::string str(const std::string& n, const std::string& v) {
+    return "      <dia:attribute name=\"" + n + "\"><dia:string>#" + esc(v) + "#</dia:string></dia:attribute>\n";
+  }
+};
+
+// A well-formed little plan: Drive -> AP -> APE -> Action, senses and actions named.
+Drawing goodDrawing() {
+  Drawing d;
+  d.cls("O0", "RobotSense", "Sonar", {{"SenseID", "7"}})
+      .cls("O1", "RobotAction", "Beep", {{"ActionID", "3"}})
+      .cls("O2", "Drive", "Main", {{"Priority", "10"}, {"Sense", "Sonar"}, {"Comparator", "LT"}, {"SenseValue", "50"}})
+      .cls("O3", "ActionPattern", "Seq")
+      .cls("O4", "ActionPatternElement", "Seq1", {{"Order", "1"}})
+      .cls("O5", "Action", "BeepOnce", {{"Action", "Beep"}, {"ActionValue", "2"}})
+      .link("O6", "O2", "O3")
+      .link("O7", "O3", "O4")
+      .link("O8", "O4", "O5");
+  return d;
+}
+
+struct Imported {
+  bool ok = false;
+  std::string text;
+  host::Diagnostics diags;
+  std::string messages() const {
+    std::string s;
+    for (const auto& d : diags) s += d.str() + "\n";
+    return s;
+  }
+  size_t count(bool warning) const {
+    return static_cast<size_t>(
+        std::count_if(diags.begin(), diags.end(), [&](const host::Diagnostic& d) { return d.warning == warning; }));
+  }
+};
+
+Imported import(const std::string& xml, bool lenient = false) {
+  Imported r;
+  r.ok = host::importDia(xml, "t.dia", lenient, r.text, r.diags);
+  return r;
+}
+
+// The command lines of one family ("PLAN A", names) of a plan text, with
+// words single-spaced, as a sorted multiset.
+std::multiset<std::string> linesStarting(const std::string& text, const std::vector<std::string>& prefixes) {
+  std::multiset<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find("//"));
+    std::istringstream w(line);
+    std::string norm, x;
+    while (w >> x) norm += (norm.empty() ? "" : " ") + x;
+    for (const std::string& p : prefixes)
+      if (norm.rfind(p, 0) == 0) out.insert(norm);
+  }
+  return out;
+}
+const std::vector<std::string> kElementLines = {"PLAN A ", "PLAN R I "};
+const std::vector<std::string> kNamesLines = {"PELEM ", "RSENSE ", "RACTION "};
+
+std::string gzip(const std::string& data) {
+  z_stream zs{};
+  EXPECT_EQ(deflateInit2(&zs, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  std::string out(deflateBound(&zs, data.size()) + 64, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  zs.next_out = reinterpret_cast<Bytef*>(&out[0]);
+  zs.avail_out = static_cast<uInt>(out.size());
+  EXPECT_EQ(deflate(&zs, Z_FINISH), Z_STREAM_END);
+  out.resize(zs.total_out);
+  deflateEnd(&zs);
+  return out;
+}
+
+}  // namespace
+
+TEST(DiaImport, SmallDrawingGivesTheCommandsIdsInObjectOrderAndNames) {
+  const Imported r = import(goodDrawing().xml());
+  ASSERT_TRUE(r.ok) << r.messages();
+  EXPECT_EQ(r.count(true), 0u) << r.messages();
+  // IDs from 1 in object order over the plan elements (senses and actions
+  // are not elements); defaults where an attribute is absent.
+  EXPECT_EQ(linesStarting(r.text, kElementLines),
+            (std::multiset<std::string>{"PLAN R I 1 1 0 0 1 1", "PLAN A D 1 2 10 0 7 3 50 1 0 0 0 0", "PLAN A P 2",
+                                        "PLAN A L 3 2 4 1", "PLAN A A 4 3 2"}));
+  EXPECT_EQ(linesStarting(r.text, kNamesLines),
+            (std::multiset<std::string>{"PELEM Main=1", "PELEM Seq=2", "PELEM Seq1=3", "PELEM BeepOnce=4",
+                                        "RSENSE Sonar=7", "RACTION Beep=3"}));
+  // The elements are written in object order.
+  EXPECT_LT(r.text.find("PLAN A D 1"), r.text.find("PLAN A P 2"));
+  EXPECT_LT(r.text.find("PLAN A L 3"), r.text.find("PLAN A A 4"));
+  // And the text loads as a plan.
+  host::HostPlanner<uint8_t> p;
+  host::Diagnostics d;
+  EXPECT_TRUE(p.loadText(r.text, "t.inst", false, d));
+  EXPECT_EQ(p.desc().elements.size(), 4u);
+  EXPECT_EQ(p.names().element(4), "BeepOnce(4)");
+}
+
+TEST(DiaImport, GzipAndPlainXmlGiveTheSameText) {
+  const std::string xml = goodDrawing().xml();
+  const Imported plain = import(xml), packed = import(gzip(xml));
+  ASSERT_TRUE(plain.ok && packed.ok) << plain.messages() << packed.messages();
+  EXPECT_EQ(plain.text, packed.text);
+  EXPECT_TRUE(host::looksLikeDia(gzip(xml)));
+  EXPECT_TRUE(host::looksLikeDia(xml));
+  EXPECT_FALSE(host::looksLikeDia("PLAN R C\n"));
+}
+
+TEST(DiaImport, IdAttributesAreKeptAndTheOthersSkipThem) {
+  Drawing d;
+  d.cls("O0", "Drive", "D", {{"ID", "2"}, {"Priority", "5"}})
+      .cls("O1", "Action", "A", {{"Action", "9"}})
+      .cls("O2", "Action", "B", {{"ID", "1"}})
+      .link("O3", "O0", "O1");
+  const Imported r = import(d.xml());
+  ASSERT_TRUE(r.ok) << r.messages();
+  // O1 has no ID: 1 and 2 are taken, so it gets 3; a number as Action is the ID itself.
+  EXPECT_EQ(linesStarting(r.text, {"PLAN A "}),
+            (std::multiset<std::string>{"PLAN A D 2 3 5 0 0 2 1 1 0 0 0 0", "PLAN A A 3 9 1", "PLAN A A 1 0 1"}));
+}
+
+TEST(DiaImport, MultiLineCommentsStayComments) {
+  Drawing d = goodDrawing();
+  d.cls("O9", "Action", "Extra", {{"Action", "Beep"}, {"ActionValue", "0"}}, "first line\nsecond line\nthird",
+        {"LoByte = ID\nHighByte = priority"});
+  const Imported r = import(d.xml());
+  ASSERT_TRUE(r.ok) << r.messages();
+  EXPECT_NE(r.text.find("// second line\n"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("HighByte = priority\n"), std::string::npos) << r.text;
+  // Every line is blank, a comment or a command: no stray text (the 2016
+  // export leaked the second line of a comment into the command stream).
+  std::istringstream in(r.text);
+  for (std::string line; std::getline(in, line);)
+    EXPECT_TRUE(line.empty() || line.rfind("//", 0) == 0 || line.rfind("PLAN ", 0) == 0 ||
+                line.rfind("PELEM ", 0) == 0 || line.rfind("RSENSE ", 0) == 0 || line.rfind("RACTION ", 0) == 0)
+        << "stray line: " << line;
+}
+
+// Each refusal: strict import fails naming the Dia object (id and element
+// name); --lenient writes what the 2016 export wrote, with a warning.
+struct DiaRefusal {
+  const char* what;
+  Drawing drawing;
+  std::string object;    // "O4 (ActionPatternElement Seq1)"
+  std::string says;      // part of the message
+  std::string lenientLine;  // a line --lenient writes
+};
+
+std::vector<DiaRefusal> refusals() {
+  std::vector<DiaRefusal> v;
+  {
+    Drawing d;
+    d.cls("O0", "RobotSense", "Sonar", {{"SenseID", "7"}})
+        .cls("O1", "Drive", "Main", {{"Sense", "Sonr"}})
+        .cls("O2", "Action", "Go", {{"Action", "3"}})
+        .link("O3", "O1", "O2");
+    v.push_back({"unknown sense", d, "O1 (Drive Main)", "Sense 'Sonr' is named by no RobotSense",
+                 "PLAN A D 1 2 1 0 0 2 1 1 0 0 0 0"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "RobotAction", "Beep", {{"ActionID", "3"}})
+        .cls("O1", "Drive", "Main")
+        .cls("O2", "Action", "Go", {{"Action", "Bep"}, {"ActionValue", "4"}})
+        .link("O3", "O1", "O2");
+    v.push_back({"unknown action", d, "O2 (Action Go)", "Action 'Bep' is named by no RobotAction", "PLAN A A 2 0 4"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "Competence", "C")
+        .cls("O2", "CompetenceElement", "Orphan")
+        .cls("O3", "Action", "Go")
+        .link("O4", "O0", "O1")
+        .link("O5", "O2", "O3");
+    v.push_back({"CE without a parent", d, "O2 (CompetenceElement Orphan)", "no parent", "PLAN A E 3 0 4 1 0 0 2 1 1 0"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "Competence", "C1")
+        .cls("O2", "Competence", "C2")
+        .cls("O3", "CompetenceElement", "Shared")
+        .cls("O4", "Action", "Go")
+        .link("O5", "O0", "O1")
+        .link("O6", "O1", "O3")
+        .link("O7", "O2", "O3")
+        .link("O8", "O3", "O4");
+    v.push_back({"CE with two parents", d, "O3 (CompetenceElement Shared)", "2 parents (C1, C2)",
+                 "PLAN A E 4 0 5 1 0 0 2 1 1 0"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "ActionPattern", "P")
+        .cls("O2", "ActionPatternElement", "Childless", {{"Order", "2"}})
+        .link("O3", "O0", "O1")
+        .link("O4", "O1", "O2");
+    v.push_back({"APE without a child", d, "O2 (ActionPatternElement Childless)", "no child", "PLAN A L 3 2 0 2"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "ActionPattern", "P")
+        .cls("O2", "ActionPatternElement", "Twice")
+        .cls("O3", "Action", "A1")
+        .cls("O4", "Action", "A2")
+        .link("O5", "O0", "O1")
+        .link("O6", "O1", "O2")
+        .link("O7", "O2", "O3")
+        .link("O8", "O2", "O4");
+    v.push_back({"APE with two children", d, "O2 (ActionPatternElement Twice)", "2 childs", "PLAN A L 3 2 0 1"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "Action", "Go")
+        .cls("O2", "Action", "Go")
+        .link("O3", "O0", "O1");
+    v.push_back({"duplicate element name", d, "O2 (Action Go)", "the element name 'Go' is also O1's", "PELEM Go=3"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "RobotSense", "Sonar", {{"SenseID", "7"}})
+        .cls("O1", "RobotSense", "Sonar", {{"SenseID", "8"}})
+        .cls("O2", "Drive", "Main", {{"Sense", "Sonar"}})
+        .cls("O3", "Action", "Go")
+        .link("O4", "O2", "O3");
+    v.push_back({"duplicate sense name", d, "O1 (RobotSense Sonar)", "the sense name 'Sonar' is also O0's",
+                 "PLAN A D 1 2 1 0 8 2 1 1 0 0 0 0"});
+  }
+  return v;
+}
+
+TEST(DiaImport, EachRefusalNamesTheObjectAndLenientWritesWhat2016Wrote) {
+  for (const DiaRefusal& f : refusals()) {
+    SCOPED_TRACE(f.what);
+    const Imported strict = import(f.drawing.xml());
+    EXPECT_FALSE(strict.ok);
+    EXPECT_TRUE(strict.text.empty()) << "no partial output";
+    ASSERT_EQ(strict.count(false), 1u) << strict.messages();
+    const std::string m = strict.messages();
+    EXPECT_NE(m.find("t.dia:"), std::string::npos) << m;
+    EXPECT_NE(m.find("Dia object " + f.object), std::string::npos) << m;
+    EXPECT_NE(m.find(f.says), std::string::npos) << m;
+
+    const Imported lenient = import(f.drawing.xml(), true);
+    ASSERT_TRUE(lenient.ok) << lenient.messages();
+    EXPECT_EQ(lenient.count(false), 0u);
+    EXPECT_EQ(lenient.count(true), 1u) << lenient.messages();
+    EXPECT_NE(lenient.messages().find("Dia object " + f.object), std::string::npos) << lenient.messages();
+    EXPECT_EQ(linesStarting(lenient.text, {f.lenientLine}).size(), 1u) << lenient.text;
+  }
+}
+
+TEST(DiaImport, BrokenFilesAreRefused) {
+  Imported r = import("<dia:diagram xmlns:dia=\"x\"><dia:layer>");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.messages().find("not XML"), std::string::npos) << r.messages();
+  std::string packed = gzip(goodDrawing().xml());
+  packed.resize(packed.size() / 2);
+  r = import(packed);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.messages().find("gzip"), std::string::npos) << r.messages();
+  r = import("<html/>");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.messages().find("not a Dia drawing"), std::string::npos) << r.messages();
+}
+
+// The CLI: a refused import writes no file; run takes a .dia.
+TEST(DiaCli, RefusedImportWritesNothingAndRunTakesADrawing) {
+  const fs::path dir = fs::temp_directory_path() / ("instinct_dia_cli_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "bad.dia") << refusals()[0].drawing.xml();
+    std::ofstream(dir / "good.dia") << goodDrawing().xml();
+    std::ofstream(dir / "s.scn") << "sense 7 10\ncycle 3\nsense 7 90\ncycle 2\n";
+  }
+  using test::runShell;
+  using test::shellQuote;
+  const auto q = [&](const char* f) { return shellQuote((dir / f).string()); };
+  auto r = runShell(shellQuote(kExe) + " import " + q("bad.dia") + " -o " + q("bad.inst"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("Dia object O1 (Drive Main)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.inst"));
+  EXPECT_FALSE(fs::exists(dir / "bad.inst.tmp-instinct"));
+  r = runShell(shellQuote(kExe) + " import --lenient " + q("bad.dia") + " -o " + q("bad.inst"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "bad.inst"));
+
+  r = runShell(shellQuote(kExe) + " import " + q("good.dia") + " -o " + q("good.inst"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = runShell(shellQuote(kExe) + " run " + q("good.dia") + " --scenario " + q("s.scn"));
+  const auto b = runShell(shellQuote(kExe) + " run " + q("good.inst") + " --scenario " + q("s.scn"));
+  EXPECT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(a.out.find("action 3 2"), std::string::npos) << a.out;
+  EXPECT_EQ(a.out, b.out);
+  const auto info = runShell(shellQuote(kExe) + " info " + q("good.dia"));
+  EXPECT_EQ(info.status, 0) << info.err;
+  const auto check = runShell(shellQuote(kExe) + " check " + q("bad.dia"));
+  EXPECT_NE(check.status, 0);
+  EXPECT_NE((check.out + check.err).find("O1 (Drive Main)"), std::string::npos) << check.out << check.err;
+  fs::remove_all(dir);
+}
