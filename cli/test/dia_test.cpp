@@ -15,6 +15,8 @@
 
 #include "instinct/host/dia.h"
 #include "instinct/host/plan_file.h"
+#include "instinct/host/scenario.h"
+#include "instinct/host/trace.h"
 #include "shell_run.h"
 
 using namespace instinct;
@@ -375,4 +377,124 @@ TEST(DiaCli, RefusedImportWritesNothingAndRunTakesADrawing) {
   EXPECT_NE(check.status, 0);
   EXPECT_NE((check.out + check.err).find("O1 (Drive Main)"), std::string::npos) << check.out << check.err;
   fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------
+// The corpus drawings against the .inst files the 2016 export wrote from them.
+
+namespace {
+
+std::string readAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <class Id>
+std::string traceOf(host::HostPlanner<Id>& p, const fs::path& scenarioFile) {
+  host::Scenario s;
+  host::Diagnostics d;
+  EXPECT_TRUE(host::loadScenarioFile(scenarioFile.string(), IdTraits<Id>::kBits, s, d)) << scenarioFile;
+  host::CoreTraceTarget<host::HostPlanner<Id>> target(p);
+  std::string out;
+  host::runScenario(target, s, {}, [&](const std::string& l) { out += l + "\n"; });
+  return out;
+}
+
+// Siblings whose run order plan order decides: CEs of one competence with
+// equal priority, APEs of one pattern with equal order, drives of equal
+// priority. Each as "A before B" for the plan's order, by name.
+std::set<std::string> tieOrders(const host::PlanDesc& plan, const host::Names& names) {
+  std::map<std::string, std::vector<const host::ElementDesc*>> groups;
+  for (const host::ElementDesc& e : plan.elements) {
+    if (e.kind == Kind::CompetenceElement)
+      groups["C" + std::to_string(e[host::ce_field::parent]) + "/" + std::to_string(e[host::ce_field::priority])]
+          .push_back(&e);
+    if (e.kind == Kind::ActionPatternElement)
+      groups["P" + std::to_string(e[host::ape_field::parent]) + "/" + std::to_string(e[host::ape_field::order])]
+          .push_back(&e);
+    if (e.kind == Kind::Drive) groups["D/" + std::to_string(e[host::drive_field::priority])].push_back(&e);
+  }
+  std::set<std::string> out;
+  for (const auto& [key, v] : groups)
+    for (size_t i = 0; i < v.size(); ++i)
+      for (size_t j = i + 1; j < v.size(); ++j)
+        out.insert(names.element(v[i]->id()) + " before " + names.element(v[j]->id()));
+  return out;
+}
+
+struct CorpusDrawing {
+  const char* drawing;
+  const char* inst;
+  const char* scenario;  // under firmware/scenarios
+};
+const CorpusDrawing kDrawings[] = {{"r5/Plan6.dia", "r5/Plan6.inst", "plan6.scn"},
+                                   {"robotworld/DiaPlan3.dia", "robotworld/DiaPlan3.inst", "diaplan3.scn"}};
+
+}  // namespace
+
+TEST(DiaCorpus, ImportGivesThe2016ElementAndNamesLinesAsSortedSets) {
+  REQUIRE_CORPUS();
+  for (const CorpusDrawing& c : kDrawings) {
+    SCOPED_TRACE(c.drawing);
+    std::string text;
+    host::Diagnostics d;
+    ASSERT_TRUE(host::readPlanFile((kCorpus / c.drawing).string(), text, d)) << d.size();
+    EXPECT_TRUE(d.empty());
+    const std::string old = readAll(kCorpus / c.inst);
+    const auto mine = linesStarting(text, kElementLines), theirs = linesStarting(old, kElementLines);
+    EXPECT_GT(mine.size(), 20u);
+    EXPECT_EQ(mine, theirs);
+    const auto myNames = linesStarting(text, kNamesLines), theirNames = linesStarting(old, kNamesLines);
+    EXPECT_GT(myNames.size(), 20u);
+    EXPECT_EQ(myNames, theirNames);
+  }
+}
+
+TEST(DiaCorpus, RunningTheDrawingAndTheImportedTextGiveTheSameTrace) {
+  REQUIRE_CORPUS();
+  for (const CorpusDrawing& c : kDrawings) {
+    SCOPED_TRACE(c.drawing);
+    host::Diagnostics d;
+    host::HostPlanner<uint8_t> fromDrawing, fromText;
+    ASSERT_TRUE(fromDrawing.loadFile((kCorpus / c.drawing).string(), false, d));
+    std::string text;
+    ASSERT_TRUE(host::readPlanFile((kCorpus / c.drawing).string(), text, d));
+    ASSERT_TRUE(fromText.loadText(text, "imported.inst", false, d));
+    const fs::path scn = fs::path(INSTINCT_SOURCE_DIR) / "firmware" / "scenarios" / c.scenario;
+    const std::string a = traceOf(fromDrawing, scn), b = traceOf(fromText, scn);
+    EXPECT_GT(a.size(), 1000u);
+    EXPECT_EQ(a, b);
+  }
+}
+
+// The 2016 export wrote Plan6's elements in dictionary order; import writes
+// them in object order. Six of its seven ties change order, and plan6.scn
+// shows it: at cycle 76 ScanForHuman stops the horizontal scan (SFH5a, HScan)
+// before the vertical one (SFH5b, VScan), where the 2016 plan did the reverse.
+TEST(DiaCorpus, Plan6TiesThatObjectOrderDecidesDifferentlyFromThe2016Export) {
+  REQUIRE_CORPUS();
+  host::Diagnostics d;
+  host::HostPlanner<uint8_t> drawn, old;
+  ASSERT_TRUE(drawn.loadFile((kCorpus / "r5/Plan6.dia").string(), false, d));
+  ASSERT_TRUE(old.loadFile((kCorpus / "r5/Plan6.inst").string(), false, d));
+  const std::set<std::string> a = tieOrders(drawn.desc(), drawn.names()), b = tieOrders(old.desc(), drawn.names());
+  std::set<std::string> changed;
+  for (const std::string& t : a)
+    if (!b.count(t)) changed.insert(t);
+  EXPECT_EQ(changed, (std::set<std::string>{
+                         "AheadBlocked(4) before NoScanning(44)", "TIN1(106) before TIN2(107)",
+                         "SCAS2(25) before SCAS3(28)", "SAS2(35) before SAS3(37)", "SFH5a(100) before SFH5b(103)",
+                         "SFH6a(84) before SFH6b(108)"}));
+  EXPECT_EQ(a.size(), 7u);  // HumanPresent(89) before NoHumanPresent(90) in both
+  const fs::path scn = fs::path(INSTINCT_SOURCE_DIR) / "firmware" / "scenarios" / "plan6.scn";
+  const std::string ta = traceOf(drawn, scn), tb = traceOf(old, scn);
+  EXPECT_NE(ta, tb);
+  const auto cycle76 = [](const std::string& t) {
+    const size_t at = t.find("cycle 76\n");
+    return t.substr(at, t.find("cycle 77\n") - at);
+  };
+  EXPECT_NE(cycle76(ta).find("action 10 0 0 -> S"), std::string::npos) << cycle76(ta);
+  EXPECT_NE(cycle76(tb).find("action 11 0 0 -> P"), std::string::npos) << cycle76(tb);
 }
