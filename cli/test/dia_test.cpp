@@ -498,3 +498,89 @@ TEST(DiaCorpus, Plan6TiesThatObjectOrderDecidesDifferentlyFromThe2016Export) {
   EXPECT_NE(cycle76(ta).find("action 10 0 0 -> S"), std::string::npos) << cycle76(ta);
   EXPECT_NE(cycle76(tb).find("action 11 0 0 -> P"), std::string::npos) << cycle76(tb);
 }
+
+// ---------------------------------------------------------------------------
+// export -> import gives back the same plan: every .inst under plans/ and the
+// corpus (names-only files aside).
+
+namespace {
+
+std::vector<fs::path> planFiles() {
+  std::vector<fs::path> out;
+  for (const fs::path& dir : {kPlans, kCorpus}) {
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_regular_file() && e.path().extension() == ".inst" &&
+          readAll(e.path()).find("PLAN A ") != std::string::npos)
+        out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string describe(const host::PlanDesc& p) {
+  std::string s;
+  for (const host::ElementDesc& e : p.elements) {
+    s += host::kindCommand(e.kind);
+    for (int32_t v : e.fields) s += " " + std::to_string(v);
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(DiaRoundTrip, ExportThenImportGivesTheSamePlanForEveryBundledAndCorpusPlan) {
+  const std::vector<fs::path> files = planFiles();
+  ASSERT_GE(files.size(), 8u);  // plans/ alone has eight
+  if (!fs::is_directory(kCorpus))
+    std::cout << "note: the corpus folder " << kCorpus << " is absent: only plans/ is round-tripped\n";
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    host::HostPlanner<uint16_t> original;
+    host::Diagnostics d;
+    bool lenient = false;
+    if (!original.loadFile(f.string(), false, d)) {
+      lenient = true;  // DiaMonitorPlan3's stray text lines
+      d.clear();
+      ASSERT_TRUE(original.loadFile(f.string(), true, d));
+    }
+    std::string xml, error, text;
+    ASSERT_TRUE(host::exportDia(original.desc(), original.names(), xml, error)) << error;
+    ASSERT_TRUE(host::importDia(xml, "exported.dia", false, text, d)) << d.back().str();
+    host::HostPlanner<uint16_t> back;
+    ASSERT_TRUE(back.loadText(text, "reimported.inst", false, d)) << text;
+    EXPECT_EQ(describe(back.desc()), describe(original.desc()));
+    EXPECT_EQ(back.desc().elements.size(), original.desc().elements.size());
+    std::map<uint32_t, std::string> planNames;
+    for (const auto& [id, name] : original.names().elements)
+      if (original.desc().find(id)) planNames[id] = name;
+    EXPECT_EQ(back.names().elements, planNames);
+    EXPECT_EQ(back.names().senses, original.names().senses);
+    EXPECT_EQ(back.names().actions, original.names().actions);
+    (void)lenient;
+  }
+}
+
+TEST(DiaRoundTrip, IdsThatAreNotOneToNAndUnnamedElementsAndSensesSurvive) {
+  const std::string plan =
+      "PLAN R I 0 0 1 2 1 1\n"
+      "PLAN A A 200 42 -7\n"
+      "PLAN A C 90 1\n"
+      "PLAN A E 17 90 200 3 2 99 7 -5 4 1\n"
+      "PLAN A E 18 90 200 3 0 5 2 1 0 0\n"
+      "PLAN A D 5 90 9 100 5 1 -3 2 1 4 2 6\n"
+      "PELEM Act=200\nRSENSE Touch=5\n";
+  host::HostPlanner<uint8_t> original;
+  host::Diagnostics d;
+  ASSERT_TRUE(original.loadText(plan, "t.inst", false, d)) << (d.empty() ? "" : d[0].str());
+  std::string xml, error, text;
+  ASSERT_TRUE(host::exportDia(original.desc(), original.names(), xml, error)) << error;
+  EXPECT_NE(xml.find("#99#"), std::string::npos);  // an unnamed sense is drawn as its number
+  ASSERT_TRUE(host::importDia(xml, "e.dia", false, text, d)) << d.back().str();
+  host::HostPlanner<uint8_t> back;
+  ASSERT_TRUE(back.loadText(text, "r.inst", false, d)) << text;
+  EXPECT_EQ(describe(back.desc()), describe(original.desc()));
+  EXPECT_EQ(back.names().elements, original.names().elements);
+  EXPECT_EQ(back.names().senses, original.names().senses);
+}

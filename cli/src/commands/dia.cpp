@@ -63,6 +63,35 @@ int runImport(const ImportOptions& o) {
   return writeOutput(o.out, text) ? 0 : 1;
 }
 
+struct ExportOptions {
+  std::string plan, names, out;
+  bool lenient = false;
+};
+
+// Loads a plan (16-bit IDs take every plan) and its names: the plan file's
+// own names lines, then --names.
+bool loadPlan(const std::string& plan, const std::string& namesFile, bool lenient, host::HostPlanner<uint16_t>& p,
+              host::Names& names) {
+  host::Diagnostics diags;
+  bool ok = p.loadFile(plan, lenient, diags);
+  names = p.names();
+  if (ok && !namesFile.empty()) ok = host::loadNamesFile(namesFile, 16, names, diags);
+  printDiags(diags);
+  return ok;
+}
+
+int runExport(const ExportOptions& o) {
+  host::HostPlanner<uint16_t> p;
+  host::Names names;
+  if (!loadPlan(o.plan, o.names, o.lenient, p, names)) return 1;
+  std::string xml, error;
+  if (!host::exportDia(p.desc(), names, xml, error)) {
+    std::cerr << o.plan << ": " << error << "\n";
+    return 1;
+  }
+  return writeOutput(o.out, xml) ? 0 : 1;
+}
+
 }  // namespace
 
 void addDia(CLI::App& app) {
@@ -75,6 +104,14 @@ void addDia(CLI::App& app) {
   imp->add_flag("--lenient", im->lenient,
                 "write what the 2016 Dia export wrote where the drawing is wrong, with a warning for each");
   imp->callback([im] { setExitCode(runImport(*im)); });
+
+  auto ex = std::make_shared<ExportOptions>();
+  CLI::App* exp = app.add_subcommand("export", "Write an iVDL drawing (Dia file) of a plan, laid out by Graphviz");
+  exp->add_option("plan", ex->plan, "plan file (.inst or .dia)")->required()->check(CLI::ExistingFile);
+  exp->add_option("--names", ex->names, "names file (PELEM/RACTION/RSENSE lines)")->check(CLI::ExistingFile);
+  exp->add_option("-o,--output", ex->out, "drawing to write (.dia; default: standard output)")->required();
+  exp->add_flag("--lenient", ex->lenient, "skip refused plan lines with a warning, as the 2016 robot did");
+  exp->callback([ex] { setExitCode(runExport(*ex)); });
 }
 
 }  // namespace instinct::cli
