@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "instinct/host/dia.h"
+#include "instinct/host/draw.h"
 #include "instinct/host/plan_file.h"
 #include "instinct/host/scenario.h"
 #include "instinct/host/trace.h"
@@ -583,4 +584,139 @@ TEST(DiaRoundTrip, IdsThatAreNotOneToNAndUnnamedElementsAndSensesSurvive) {
   EXPECT_EQ(describe(back.desc()), describe(original.desc()));
   EXPECT_EQ(back.names().elements, original.names().elements);
   EXPECT_EQ(back.names().senses, original.names().senses);
+}
+
+// ---------------------------------------------------------------------------
+// instinct draw: the diagram, and the coverage map of a run.
+
+namespace {
+
+const char* kDrawPlan =
+    "PLAN R I 1 2 1 2 2 2\n"
+    "PLAN A D 1 2 200 0 7 3 50 10 0 0 0 0\n"  // Main: Sonar < 50, h 10 -> Pick
+    "PLAN A D 9 5 100 0 0 5 0 0 0 0 0 0\n"    // Never: FL -> Seq
+    "PLAN A C 2 1\n"
+    "PLAN A E 3 2 6 4 0 7 2 0 0 0\n"  // CE Far: sense 7 > 0 -> Beep
+    "PLAN A E 4 2 6 4 0 7 1 3 0 0\n"  // CE Other: same priority group
+    "PLAN A P 5\n"
+    "PLAN A L 10 5 11 1\n"
+    "PLAN A L 12 5 6 2\n"
+    "PLAN A A 6 3 2\n"
+    "PLAN A A 11 4 0\n"
+    "PELEM Main=1\nPELEM Pick=2\nPELEM Far=3\nPELEM Never=9\nPELEM Beep=6\n"
+    "RSENSE Sonar=7\nRACTION Buzz=3\n";
+
+host::PlanDesc drawPlan(host::Names& names) {
+  host::HostPlanner<uint8_t> p;
+  host::Diagnostics d;
+  EXPECT_TRUE(p.loadText(kDrawPlan, "draw.inst", false, d)) << (d.empty() ? "" : d[0].str());
+  names = p.names();
+  return p.desc();
+}
+
+}  // namespace
+
+TEST(DiaDraw, DotShowsDrivesInPriorityOrderGroupsReleasersNamesAndIds) {
+  host::Names names;
+  const host::PlanDesc plan = drawPlan(names);
+  const std::string dot = host::planDot(plan, names, {});
+  // Drives side by side, highest priority first.
+  EXPECT_NE(dot.find("{ rank=same; e1; e9; }"), std::string::npos) << dot;
+  // Releasers on the elements, with names; TR/FL in words.
+  EXPECT_NE(dot.find("Sonar &lt; 50, h 10"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("never"), std::string::npos);
+  // The CE group of priority 4 in one row, OR shown; a CE without a name by its ID.
+  EXPECT_NE(dot.find("p4</FONT></TD><TD PORT=\"e3\""), std::string::npos) << dot;
+  EXPECT_NE(dot.find(">or<"), std::string::npos);
+  EXPECT_NE(dot.find("CE 4"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("OR within a group"), std::string::npos);
+  // The APEs in order, with edges from their cells to their children.
+  EXPECT_LT(dot.find("PORT=\"e10\""), dot.find("PORT=\"e12\""));
+  EXPECT_NE(dot.find("e5:e12:e -> e6;"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("e2:e3:s -> e6;"), std::string::npos) << dot;
+  // Actions with their action's name, or its number.
+  EXPECT_NE(dot.find("Buzz 2"), std::string::npos);
+  EXPECT_NE(dot.find("action 4 0"), std::string::npos);
+  EXPECT_EQ(dot.find("never ran"), std::string::npos);  // no coverage without a run
+}
+
+TEST(DiaDraw, RendersSvgAndPng) {
+  host::Names names;
+  const std::string dot = host::planDot(drawPlan(names), names, {});
+  std::string svg, png, error;
+  ASSERT_TRUE(host::renderDot(dot, "svg", svg, error)) << error;
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("Sonar &lt; 50, h 10"), std::string::npos);
+  ASSERT_TRUE(host::renderDot(dot, "png", png, error)) << error;
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_FALSE(host::renderDot("digraph {", "svg", svg, error));
+}
+
+TEST(DiaDraw, CoverageCountsEachElementsEventsAndMarksWhatNeverRan) {
+  host::Names names;
+  const host::PlanDesc plan = drawPlan(names);
+  host::HostPlanner<uint8_t> p;
+  host::Diagnostics d;
+  ASSERT_TRUE(p.loadText(kDrawPlan, "draw.inst", false, d));
+  host::Scenario s;
+  ASSERT_TRUE(host::parseScenario("sense 7 10\ncycle 3\nsense 7 90\ncycle 2\n", "t.scn", 8, s, d));
+  host::CoreTraceTarget<host::HostPlanner<uint8_t>> target(p);
+  host::Coverage cov;
+  cov.scenario = "test.scn";
+  host::TraceOptions topt;
+  topt.events = true;
+  host::runScenario(target, s, topt, [&](const std::string& l) { cov.addTraceLine(l); });
+  EXPECT_EQ(cov.cycles, 5u);
+  // Main is released for the first three cycles; its competence runs CE Far
+  // (sense 7 > 0), whose action Buzz succeeds.
+  EXPECT_EQ(cov.counts[1].executed, 3u);
+  EXPECT_EQ(cov.counts[3].executed, 3u);
+  EXPECT_EQ(cov.counts[3].success, 3u);
+  EXPECT_EQ(cov.counts[6].executed, 3u);
+  EXPECT_EQ(cov.counts.count(9), 0u);   // Never
+  EXPECT_EQ(cov.counts.count(10), 0u);  // Seq's APEs
+  host::DrawOptions o;
+  o.coverage = &cov;
+  const std::string dot = host::planDot(plan, names, o);
+  EXPECT_NE(dot.find("coverage of test.scn (5 cycles)"), std::string::npos);
+  // Never ran: grey, dashed, said so.
+  const size_t never = dot.find("e9 [");
+  ASSERT_NE(never, std::string::npos);
+  const std::string neverLine = dot.substr(never, dot.find('\n', never) - never);
+  EXPECT_NE(neverLine.find("dashed"), std::string::npos) << neverLine;
+  EXPECT_NE(neverLine.find("#e6e6e6"), std::string::npos) << neverLine;
+  EXPECT_NE(neverLine.find("never ran"), std::string::npos) << neverLine;
+  const size_t beep = dot.find("e6 [");
+  const std::string beepLine = dot.substr(beep, dot.find('\n', beep) - beep);
+  EXPECT_NE(beepLine.find("ran 3, ok 3"), std::string::npos) << beepLine;
+  EXPECT_EQ(beepLine.find("dashed"), std::string::npos) << beepLine;
+  EXPECT_EQ(beepLine.find("#e6e6e6"), std::string::npos) << beepLine;
+}
+
+TEST(DiaCli, DrawWritesSvgWithCoverageAndRefusesUnknownFormats) {
+  const fs::path dir = fs::temp_directory_path() / ("instinct_draw_cli_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "p.inst") << kDrawPlan;
+  std::ofstream(dir / "s.scn") << "sense 7 10\ncycle 3\n";
+  using test::runShell;
+  using test::shellQuote;
+  const auto q = [&](const char* f) { return shellQuote((dir / f).string()); };
+  auto r = runShell(shellQuote(kExe) + " draw " + q("p.inst") + " --run " + q("s.scn") + " -o " + q("p.svg"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string svg = readAll(dir / "p.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("never ran"), std::string::npos);
+  EXPECT_NE(svg.find("coverage of s.scn (3 cycles)"), std::string::npos);
+  r = runShell(shellQuote(kExe) + " draw " + q("p.inst"));
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out.rfind("digraph plan {", 0), 0u) << r.out;
+  r = runShell(shellQuote(kExe) + " draw " + q("p.inst") + " -o " + q("p.txt"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_FALSE(fs::exists(dir / "p.txt"));
+  r = runShell(shellQuote(kExe) + " export " + q("p.inst") + " -o " + q("p.dia"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = runShell(shellQuote(kExe) + " import " + q("p.dia"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(linesStarting(r.out, {"PLAN A "}), linesStarting(kDrawPlan, {"PLAN A "}));
+  fs::remove_all(dir);
 }

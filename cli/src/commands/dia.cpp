@@ -8,7 +8,10 @@
 
 #include "commands.h"
 #include "instinct/host/dia.h"
+#include "instinct/host/draw.h"
 #include "instinct/host/plan_file.h"
+#include "instinct/host/scenario.h"
+#include "instinct/host/trace.h"
 
 namespace instinct::cli {
 
@@ -92,6 +95,68 @@ int runExport(const ExportOptions& o) {
   return writeOutput(o.out, xml) ? 0 : 1;
 }
 
+struct DrawOptions {
+  std::string plan, names, out, run;
+  bool lenient = false;
+  int ids = 0;  // 0: 8-bit when the plan fits, else 16
+};
+
+// Runs the scenario on the plan with every monitor event on and counts them.
+template <class Id>
+bool coverageOf(const DrawOptions& o, host::Coverage& coverage) {
+  host::HostPlanner<Id> p;
+  host::Diagnostics diags;
+  host::Scenario scenario;
+  const bool ok = p.loadFile(o.plan, o.lenient, diags) &&
+                  host::loadScenarioFile(o.run, IdTraits<Id>::kBits, scenario, diags);
+  printDiags(diags);
+  if (!ok) return false;
+  host::CoreTraceTarget<host::HostPlanner<Id>> target(p);
+  host::TraceOptions topt;
+  topt.events = true;
+  host::runScenario(target, scenario, topt, [&](const std::string& line) { coverage.addTraceLine(line); });
+  return true;
+}
+
+int runDraw(const DrawOptions& o) {
+  std::string format = "dot";
+  if (!o.out.empty() && o.out != "-") {
+    format = std::filesystem::path(o.out).extension().string();
+    if (!format.empty()) format = format.substr(1);
+    if (format != "dot" && format != "svg" && format != "png") {
+      std::cerr << o.out << ": the output must end in .svg, .dot or .png\n";
+      return 1;
+    }
+  }
+  host::HostPlanner<uint16_t> p;
+  host::Names names;
+  if (!loadPlan(o.plan, o.names, o.lenient, p, names)) return 1;
+  host::Coverage coverage;
+  host::DrawOptions dopt;
+  dopt.title = std::filesystem::path(o.plan).filename().string();
+  if (!o.run.empty()) {
+    coverage.scenario = std::filesystem::path(o.run).filename().string();
+    int bits = o.ids;
+    if (!bits) {
+      host::HostPlanner<uint8_t> narrow;
+      host::Diagnostics ignored;
+      bits = narrow.loadFile(o.plan, o.lenient, ignored) ? 8 : 16;
+    }
+    if (!(bits == 8 ? coverageOf<uint8_t>(o, coverage) : coverageOf<uint16_t>(o, coverage))) return 1;
+    dopt.coverage = &coverage;
+  }
+  std::string text = host::planDot(p.desc(), names, dopt);
+  if (format != "dot") {
+    std::string rendered, error;
+    if (!host::renderDot(text, format, rendered, error)) {
+      std::cerr << o.plan << ": " << error << "\n";
+      return 1;
+    }
+    text = std::move(rendered);
+  }
+  return writeOutput(o.out, text) ? 0 : 1;
+}
+
 }  // namespace
 
 void addDia(CLI::App& app) {
@@ -112,6 +177,18 @@ void addDia(CLI::App& app) {
   exp->add_option("-o,--output", ex->out, "drawing to write (.dia; default: standard output)")->required();
   exp->add_flag("--lenient", ex->lenient, "skip refused plan lines with a warning, as the 2016 robot did");
   exp->callback([ex] { setExitCode(runExport(*ex)); });
+
+  auto dr = std::make_shared<DrawOptions>();
+  CLI::App* draw = app.add_subcommand("draw", "Draw a plan's hierarchy with Graphviz, optionally as a coverage map of a run");
+  draw->add_option("plan", dr->plan, "plan file (.inst or .dia)")->required()->check(CLI::ExistingFile);
+  draw->add_option("--names", dr->names, "names file (PELEM/RACTION/RSENSE lines)")->check(CLI::ExistingFile);
+  draw->add_option("-o,--output", dr->out, "OUT.svg, OUT.png or OUT.dot (default: DOT on standard output)");
+  draw->add_option("--run", dr->run, "run this scenario first and colour each element by what it did")
+      ->check(CLI::ExistingFile);
+  draw->add_option("--ids", dr->ids, "element ID width for --run: 8 or 16 (default: 8 when the plan fits)")
+      ->check(CLI::IsMember({8, 16}));
+  draw->add_flag("--lenient", dr->lenient, "skip refused plan lines with a warning, as the 2016 robot did");
+  draw->callback([dr] { setExitCode(runDraw(*dr)); });
 }
 
 }  // namespace instinct::cli
