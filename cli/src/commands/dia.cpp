@@ -24,6 +24,12 @@ bool writeOutput(const std::string& path, const std::string& text) {
     std::cout << text;
     return static_cast<bool>(std::cout);
   }
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    std::ofstream out(path, std::ios::binary);  // a device or pipe: no temporary beside it
+    out << text;
+    return static_cast<bool>(out);
+  }
   const std::string tmp = path + ".tmp-instinct";
   {
     std::ofstream out(tmp, std::ios::binary);
@@ -34,7 +40,6 @@ bool writeOutput(const std::string& path, const std::string& text) {
       return false;
     }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::cerr << path << ": cannot write the file (" << ec.message() << ")\n";
