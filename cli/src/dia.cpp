@@ -312,6 +312,10 @@ class Importer {
     for (const DiaObject& o : objects_) {
       if (o.type != "UML - Class") continue;
       Kind k;
+      if ((kindOfStereotype(o.stereotype, k) || o.stereotype == "RobotSense" || o.stereotype == "RobotAction") &&
+          o.name.find_first_of(" \t\r\n=/") != std::string::npos)
+        wrong(o, "the name '" + o.name + "' has a space, '=' or '/', which a names line cannot carry",
+              "it is written as it is", "E154");
       if (kindOfStereotype(o.stereotype, k)) {
         if (!o.name.empty()) {
           auto [it, fresh] = elementNames.emplace(o.name, &o);
@@ -327,6 +331,10 @@ class Importer {
       } else if (o.stereotype == "RobotSense" || o.stereotype == "RobotAction") {
         const bool sense = o.stereotype == "RobotSense";
         const char* idName = sense ? "SenseID" : "ActionID";
+        if (o.name.empty()) {
+          wrong(o, std::string("the ") + o.stereotype + " has no name", "it names nothing", "E154");
+          continue;
+        }
         const UmlAttribute* a = o.attribute(idName);
         long long v = 0;
         if (!a || !parseInt(a->value, v) || v < 0 || v > 0xFFFF) {

@@ -305,6 +305,16 @@ std::vector<DiaRefusal> refusals() {
     v.push_back({"duplicate sense name", d, "O1 (RobotSense Sonar)", "the sense name 'Sonar' is also O0's",
                  "PLAN A D 1 2 1 0 8 2 1 1 0 0 0 0"});
   }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main Drive").cls("O1", "Action", "Go").link("O2", "O0", "O1");
+    v.push_back({"name with a space", d, "O0 (Drive Main Drive)", "has a space", "PELEM Main Drive=1"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "RobotSense", "", {{"SenseID", "4"}}).cls("O1", "Drive", "Main").cls("O2", "Action", "Go").link("O3", "O1", "O2");
+    v.push_back({"unnamed sense", d, "O0 (RobotSense)", "has no name", "PLAN A D 1 2"});
+  }
   return v;
 }
 
