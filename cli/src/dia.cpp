@@ -438,6 +438,11 @@ class Importer {
       const auto& ids = sense ? senseIds_ : actionIds_;
       auto it = ids.find(a->value);
       if (it != ids.end()) return static_cast<int32_t>(it->second);
+      if (sense && a->value.empty()) {
+        // TR and FL read no sense: a blank Sense is no mistake there.
+        const UmlAttribute* c = e.obj->attribute("Comparator");
+        if (c && (c->value == "TR" || c->value == "FL" || c->value == "4" || c->value == "5")) return 0;
+      }
       // A number is taken as the ID itself (what `instinct export` draws for
       // an ID with no name).
       if (parseInt(a->value, v) && v >= 0 && v <= 0xFFFF) return static_cast<int32_t>(v);

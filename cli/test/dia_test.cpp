@@ -195,6 +195,21 @@ TEST(DiaImport, IdAttributesAreKeptAndTheOthersSkipThem) {
             (std::multiset<std::string>{"PLAN A D 2 3 5 0 0 2 1 1 0 0 0 0", "PLAN A A 3 9 1", "PLAN A A 1 0 1"}));
 }
 
+TEST(DiaImport, ABlankSenseIsNoMistakeWhereTheComparatorReadsNoSense) {
+  Drawing d;
+  d.cls("O0", "Drive", "Always", {{"Sense", ""}, {"Comparator", "TR"}})
+      .cls("O1", "Action", "Go", {{"Action", "5"}})
+      .link("O2", "O0", "O1");
+  const Imported r = import(d.xml());
+  ASSERT_TRUE(r.ok) << r.messages();
+  EXPECT_EQ(linesStarting(r.text, {"PLAN A D"}).count("PLAN A D 1 2 1 0 0 4 1 1 0 0 0 0"), 1u) << r.text;
+  Drawing bad;
+  bad.cls("O0", "Drive", "Blank", {{"Sense", ""}, {"Comparator", "GT"}})
+      .cls("O1", "Action", "Go", {{"Action", "5"}})
+      .link("O2", "O0", "O1");
+  EXPECT_FALSE(import(bad.xml()).ok);
+}
+
 TEST(DiaImport, MultiLineCommentsStayComments) {
   Drawing d = goodDrawing();
   d.cls("O9", "Action", "Extra", {{"Action", "Beep"}, {"ActionValue", "0"}}, "first line\nsecond line\nthird",
