@@ -225,9 +225,17 @@ class Importer {
   std::vector<const DiaObject*> senses_, actions_;  // RobotSense / RobotAction, object order
   std::map<std::string, uint32_t> senseIds_, actionIds_;
 
-  static int lineAt(const std::string& xml, size_t offset) {
+  // Lines counted from the last offset asked for (objects come in document
+  // order), so that a large drawing is read once.
+  size_t lineOffset_ = 0;
+  int lineCount_ = 1;
+  int lineAt(const std::string& xml, size_t offset) {
     offset = std::min(offset, xml.size());
-    return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+    if (offset < lineOffset_) lineOffset_ = 0, lineCount_ = 1;
+    lineCount_ += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(lineOffset_),
+                                              xml.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+    lineOffset_ = offset;
+    return lineCount_;
   }
 
   bool fail(int line, const std::string& message) {
@@ -260,7 +268,7 @@ class Importer {
 
   void readObjects(const std::string& xml, const pugi::xml_node& diagram) {
     // Document order: layers in turn, groups' members where they stand.
-    std::function<void(const pugi::xml_node&)> walk = [&](const pugi::xml_node& n) {
+    std::function<void(const pugi::xml_node&)> walk = [&, this](const pugi::xml_node& n) {
       for (pugi::xml_node c : n.children()) {
         const std::string ln = localName(c);
         if (ln == "object") {

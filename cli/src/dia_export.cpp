@@ -1,7 +1,7 @@
 // Writing iVDL drawings (Dia files) of plans: `instinct export`. Graphviz's
 // dot lays the hierarchy out; the drawing uses the 2016 conventions, plus an
 // `ID` attribute on every element so that importing it gives back the plan.
-#include <graphviz/gvc.h>
+#include "graphviz_context.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -227,7 +227,7 @@ bool uniqueNames(const std::map<uint32_t, std::string>& table, const char* what,
 // children, siblings in run order); returns the drawing's width in cm.
 double layOut(const PlanDesc& plan, std::map<uint32_t, Box>& boxes,
               const std::vector<std::pair<uint32_t, uint32_t>>& links, std::string& error) {
-  GVC_t* gvc = gvContext();
+  GVC_t* gvc = graphvizContext();
   Agraph_t* g = agopen(const_cast<char*>("plan"), Agdirected, nullptr);
   agattr(g, AGRAPH, const_cast<char*>("rankdir"), const_cast<char*>("TB"));
   agattr(g, AGRAPH, const_cast<char*>("nodesep"), const_cast<char*>("0.25"));
@@ -264,7 +264,6 @@ double layOut(const PlanDesc& plan, std::map<uint32_t, Box>& boxes,
     gvFreeLayout(gvc, g);
   }
   agclose(g);
-  gvFreeContext(gvc);
   return error.empty() ? width : -1;
 }
 

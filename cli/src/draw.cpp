@@ -1,7 +1,7 @@
 // `instinct draw`: the plan hierarchy as Graphviz DOT, and its rendering.
 #include "instinct/host/draw.h"
 
-#include <graphviz/gvc.h>
+#include "graphviz_context.h"
 
 #include <algorithm>
 #include <cmath>
@@ -229,7 +229,7 @@ class Drawer {
     }
     t << "</TABLE>";
     out_ << "  " << node(c.id()) << " [shape=plain, label=<" << t.str() << ">];\n";
-    for (const ElementDesc* e : ces) childEdge(node(c.id()) + ":" + node(e->id()) + ":s", (*e)[ce_field::child]);
+    for (const ElementDesc* e : ces) childEdge(node(c.id()) + ":" + node(e->id()), (*e)[ce_field::child]);
   }
 
   void pattern(const ElementDesc& p) {
@@ -249,7 +249,7 @@ class Drawer {
         << "</TD></TR>";
     t << "</TABLE>";
     out_ << "  " << node(p.id()) << " [shape=plain, label=<" << t.str() << ">];\n";
-    for (const ElementDesc* e : apes) childEdge(node(p.id()) + ":" + node(e->id()) + ":e", (*e)[ape_field::child]);
+    for (const ElementDesc* e : apes) childEdge(node(p.id()) + ":" + node(e->id()), (*e)[ape_field::child]);
   }
 
   void action(const ElementDesc& a) {
@@ -273,6 +273,11 @@ class Drawer {
 };
 
 }  // namespace
+
+GVC_t* graphvizContext() {
+  static GVC_t* const gvc = gvContext();
+  return gvc;
+}
 
 std::string releaserText(const Names& names, int32_t senseID, int32_t comparator, int32_t value, int32_t hysteresis,
                          int32_t flex) {
@@ -319,7 +324,7 @@ bool renderDot(const std::string& dot, const std::string& format, std::string& o
     error = "Graphviz could not read the DOT text";
     return false;
   }
-  GVC_t* gvc = gvContext();
+  GVC_t* gvc = graphvizContext();
   bool ok = false;
   if (gvLayout(gvc, g, "dot") != 0) {
     error = "Graphviz could not lay the plan out";
@@ -336,8 +341,17 @@ bool renderDot(const std::string& dot, const std::string& format, std::string& o
     gvFreeLayout(gvc, g);
   }
   agclose(g);
-  gvFreeContext(gvc);
   return ok;
 }
 
 }  // namespace instinct::host
+
+#if defined(__SANITIZE_ADDRESS__)
+// Under ASan: Graphviz, fontconfig, Pango and GLib keep caches they never
+// free; LeakSanitizer is told not to report what they allocate.
+extern "C" const char* __lsan_default_suppressions();
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libgvc.so\nleak:libcgraph.so\nleak:libcdt.so\nleak:libgvplugin_\nleak:libfontconfig.so\n"
+         "leak:libpango\nleak:libglib-2.0.so\nleak:libgobject-2.0.so\nleak:libcairo.so\nleak:libharfbuzz.so\n";
+}
+#endif

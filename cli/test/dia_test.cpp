@@ -657,8 +657,8 @@ TEST(DiaDraw, DotShowsDrivesInPriorityOrderGroupsReleasersNamesAndIds) {
   EXPECT_NE(dot.find("OR within a group"), std::string::npos);
   // The APEs in order, with edges from their cells to their children.
   EXPECT_LT(dot.find("PORT=\"e10\""), dot.find("PORT=\"e12\""));
-  EXPECT_NE(dot.find("e5:e12:e -> e6;"), std::string::npos) << dot;
-  EXPECT_NE(dot.find("e2:e3:s -> e6;"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("e5:e12 -> e6;"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("e2:e3 -> e6;"), std::string::npos) << dot;
   // Actions with their action's name, or its number.
   EXPECT_NE(dot.find("Buzz 2"), std::string::npos);
   EXPECT_NE(dot.find("action 4 0"), std::string::npos);
