@@ -249,6 +249,19 @@ double layOut(const PlanDesc& plan, std::map<uint32_t, Box>& boxes,
     nodes[e.id()] = n;
   }
   for (const auto& [from, to] : links) agedge(g, nodes.at(from), nodes.at(to), nullptr, 1);
+  // The drives side by side on top, highest priority on the left.
+  std::vector<const ElementDesc*> drives = plan.ofKind(Kind::Drive);
+  std::stable_sort(drives.begin(), drives.end(), [](const ElementDesc* a, const ElementDesc* b) {
+    return (*a)[drive_field::priority] > (*b)[drive_field::priority];
+  });
+  if (drives.size() > 1) {
+    Agraph_t* top = agsubg(g, const_cast<char*>("drives"), 1);
+    agsafeset(top, const_cast<char*>("rank"), const_cast<char*>("same"), const_cast<char*>(""));
+    for (size_t i = 0; i < drives.size(); ++i) {
+      agsubnode(top, nodes.at(drives[i]->id()), 1);
+      if (i) agedge(top, nodes.at(drives[i - 1]->id()), nodes.at(drives[i]->id()), nullptr, 1);
+    }
+  }
   double width = 0;
   if (gvLayout(gvc, g, "dot") != 0) {
     error = "Graphviz could not lay the plan out";
