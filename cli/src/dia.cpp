@@ -213,6 +213,39 @@ class Importer {
     return true;
   }
 
+  // For each line of the imported text, the drawing's line of the object it
+  // came from (0 for lines of no object).
+  std::vector<int> sourceLines(const std::string& text) const {
+    std::map<uint32_t, int> byId;
+    std::map<std::string, int> byName[3];  // PELEM, RSENSE, RACTION
+    for (const Element& e : elements_) {
+      byId[e.id] = e.obj->line;
+      byName[0].emplace(e.obj->name, e.obj->line);
+    }
+    for (const DiaObject* o : senses_) byName[1][o->name] = o->line;
+    for (const DiaObject* o : actions_) byName[2][o->name] = o->line;
+    std::vector<int> out;
+    for (const std::string& line : linesOf(text)) {
+      std::istringstream w(line);
+      std::string a, b, c, d;
+      w >> a >> b >> c >> d;
+      int at = 0;
+      long long id = 0;
+      if (a == "PLAN" && b == "A" && parseInt(d, id)) {
+        auto it = byId.find(static_cast<uint32_t>(id));
+        if (it != byId.end()) at = it->second;
+      }
+      const int table = a == "PELEM" ? 0 : a == "RSENSE" ? 1 : a == "RACTION" ? 2 : -1;
+      if (table >= 0) {
+        const std::string name = b.substr(0, b.rfind('='));
+        auto it = byName[table].find(name);
+        if (it != byName[table].end()) at = it->second;
+      }
+      out.push_back(at);
+    }
+    return out;
+  }
+
  private:
   std::string file_;
   bool lenient_;
@@ -263,7 +296,7 @@ class Importer {
     }
   }
   void warn(const DiaObject& o, const std::string& what) {
-    diags_.push_back({file_, o.line, 0, label(o) + ": " + what, true, "W150"});
+    diags_.push_back({file_, o.line, 0, label(o) + ": " + what, true, "W260"});
   }
 
   void readObjects(const std::string& xml, const pugi::xml_node& diagram) {
@@ -532,6 +565,14 @@ class Importer {
 
 }  // namespace
 
+const char* importRuleName(const std::string& code) {
+  static const std::map<std::string, const char*> names = {
+      {"E150", "dia-unreadable"}, {"E151", "dia-link-count"}, {"E152", "dia-bad-value"},
+      {"E153", "dia-duplicate"},  {"E154", "dia-bad-name"},   {"W260", "dia-ignored"}};
+  auto it = names.find(code);
+  return it == names.end() ? "?" : it->second;
+}
+
 bool looksLikeDia(const std::string& bytes) {
   if (isGzip(bytes)) return true;
   const size_t b = bytes.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
@@ -539,20 +580,35 @@ bool looksLikeDia(const std::string& bytes) {
 }
 
 bool importDia(const std::string& bytes, const std::string& file, bool lenient, std::string& text,
-               Diagnostics& diags) {
+               Diagnostics& diags, std::vector<int>* sourceLines) {
   text.clear();
   Importer im(file, lenient, diags);
-  return im.run(bytes, text);
+  if (!im.run(bytes, text)) return false;
+  if (sourceLines) *sourceLines = im.sourceLines(text);
+  return true;
 }
 
-bool readPlanFile(const std::string& path, std::string& text, Diagnostics& diags, bool lenient) {
+bool readPlanFile(const std::string& path, std::string& text, Diagnostics& diags, bool lenient,
+                  std::vector<int>* sourceLines) {
   std::string bytes;
+  if (sourceLines) sourceLines->clear();
   if (!readFile(path, bytes, diags)) return false;
   if (!looksLikeDia(bytes)) {
     text = std::move(bytes);
     return true;
   }
-  return importDia(bytes, path, lenient, text, diags);
+  return importDia(bytes, path, lenient, text, diags, sourceLines);
+}
+
+void mapToDrawing(Diagnostics& diags, size_t from, const std::string& path, const std::vector<int>& sourceLines) {
+  if (sourceLines.empty()) return;
+  for (size_t i = from; i < diags.size(); ++i) {
+    Diagnostic& d = diags[i];
+    if (d.file != path || d.line <= 0) continue;
+    const size_t at = static_cast<size_t>(d.line - 1);
+    d.line = at < sourceLines.size() ? sourceLines[at] : 0;
+    d.column = 0;
+  }
 }
 
 }  // namespace instinct::host

@@ -366,8 +366,12 @@ const std::vector<std::string>& HostPlanner<Id>::output() const { return store_-
 template <class Id>
 bool HostPlanner<Id>::loadFile(const std::string& path, bool lenient, Diagnostics& diags) {
   std::string text;
-  if (!readPlanFile(path, text, diags, lenient)) return false;
-  return loadText(text, path, lenient, diags);
+  std::vector<int> drawingLines;  // a .dia: where each imported line came from
+  if (!readPlanFile(path, text, diags, lenient, &drawingLines)) return false;
+  const size_t before = diags.size();
+  const bool ok = loadText(text, path, lenient, diags);
+  mapToDrawing(diags, before, path, drawingLines);
+  return ok;
 }
 
 template <class Id>

@@ -402,6 +402,7 @@ TEST(DiaCli, RefusedImportWritesNothingAndRunTakesADrawing) {
   const auto check = runShell(shellQuote(kExe) + " check " + q("bad.dia"));
   EXPECT_NE(check.status, 0);
   EXPECT_NE((check.out + check.err).find("O1 (Drive Main)"), std::string::npos) << check.out << check.err;
+  EXPECT_NE((check.out + check.err).find("E152 dia-bad-value"), std::string::npos) << check.out << check.err;
   fs::remove_all(dir);
 }
 
@@ -744,4 +745,27 @@ TEST(DiaCli, DrawWritesSvgWithCoverageAndRefusesUnknownFormats) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(linesStarting(r.out, {"PLAN A "}), linesStarting(kDrawPlan, {"PLAN A "}));
   fs::remove_all(dir);
+}
+
+TEST(DiaImport, LoadErrorsOfADrawingPointAtItsObjects) {
+  // Imported leniently, an APE without a child is written with child 0,
+  // which the load refuses (SPEC §12): the error names the drawing's line
+  // of that object, not a line of the imported text.
+  Drawing d;
+  d.cls("O0", "Drive", "Main").cls("O1", "ActionPattern", "P").cls("O2", "ActionPatternElement", "Childless")
+      .link("O3", "O0", "O1").link("O4", "O1", "O2");
+  const std::string xml = d.xml();
+  const fs::path file = fs::temp_directory_path() / ("instinct_dia_lines_" + std::to_string(getpid()) + ".dia");
+  std::ofstream(file) << xml;
+  host::HostPlanner<uint8_t> p;
+  host::Diagnostics diags;
+  EXPECT_FALSE(p.loadFile(file.string(), true, diags));
+  fs::remove(file);
+  const size_t objectLine = 1 + static_cast<size_t>(std::count(xml.begin(), xml.begin() + xml.find("id=\"O2\""), '\n'));
+  bool pointed = false;
+  for (const host::Diagnostic& x : diags)
+    if (!x.warning && x.line == static_cast<int>(objectLine)) pointed = true;
+  std::string all;
+  for (const host::Diagnostic& x : diags) all += x.str() + "\n";
+  EXPECT_TRUE(pointed) << "object line " << objectLine << "\n" << all;
 }

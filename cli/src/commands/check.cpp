@@ -37,12 +37,22 @@ std::vector<host::Finding> findings(const CheckOptions& o, host::PlanBounds& bou
   rq.planFile = o.plan;
   rq.idBits = o.ids;
   rq.lenient = o.lenient;
-  if (!host::readPlanFile(o.plan, rq.planText, diags, o.lenient)) return host::findingsOf(diags);
+  std::vector<int> drawingLines;  // a .dia: where each imported line came from
+  if (!host::readPlanFile(o.plan, rq.planText, diags, o.lenient, &drawingLines)) return host::findingsOf(diags);
+  const std::vector<host::Finding> importNotes = host::findingsOf(diags);
   if (!o.names.empty()) {
     if (!host::readFile(o.names, rq.namesText, diags)) return host::findingsOf(diags);
     rq.namesFile = o.names;
   }
-  return host::checkPlan(rq, &bounds, &plan);
+  std::vector<host::Finding> fs = host::checkPlan(rq, &bounds, &plan);
+  for (host::Finding& f : fs)  // point findings on a drawing's imported text at its objects
+    if (!drawingLines.empty() && f.file == o.plan && f.line > 0) {
+      const size_t at = static_cast<size_t>(f.line - 1);
+      f.line = at < drawingLines.size() ? drawingLines[at] : 0;
+      f.column = 0;
+    }
+  fs.insert(fs.begin(), importNotes.begin(), importNotes.end());
+  return fs;
 }
 
 std::string thousands(uint64_t v) {
@@ -82,7 +92,7 @@ void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b) 
     std::cout << f.file;
     if (f.line) std::cout << ':' << f.line;
     if (f.line && f.column) std::cout << ':' << f.column;
-    std::cout << ": " << severityWord(f.severity) << ": " << f.rule << ' ' << (rule ? rule->name : "?") << ": "
+    std::cout << ": " << severityWord(f.severity) << ": " << f.rule << ' ' << (rule ? rule->name : host::importRuleName(f.rule)) << ": "
               << f.message;
     if (!f.fix.empty()) std::cout << " [fix: " << f.fix << "]";
     std::cout << "\n";
@@ -135,7 +145,7 @@ nlohmann::ordered_json findingJson(const host::Finding& f) {
   const host::CheckRule* rule = host::findCheckRule(f.rule);
   nlohmann::ordered_json j;
   j["rule"] = f.rule;
-  j["name"] = rule ? rule->name : "";
+  j["name"] = rule ? rule->name : host::importRuleName(f.rule);
   j["severity"] = severityWord(f.severity);
   j["file"] = f.file;
   j["line"] = f.line;

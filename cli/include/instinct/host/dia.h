@@ -9,6 +9,7 @@
 // otherwise numbered from 1 in object order, skipping IDs already taken.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "instinct/host/diagnostic.h"
 #include "instinct/host/plan_desc.h"
@@ -25,12 +26,28 @@ bool looksLikeDia(const std::string& bytes);
 // wrongly is an error naming the file, its line and the Dia object, and
 // `text` is left empty. Lenient: what the 2016 export wrote, with a warning
 // for each such object.
+// With sourceLines, each line of `text` gets the drawing's line of the
+// object it came from (0: none).
 bool importDia(const std::string& bytes, const std::string& file, bool lenient, std::string& text,
-               Diagnostics& diags);
+               Diagnostics& diags, std::vector<int>* sourceLines = nullptr);
 
 // Reads a plan file as plan text: a Dia drawing is imported on the way.
 // Everything that loads a plan from a path goes through this.
-bool readPlanFile(const std::string& path, std::string& text, Diagnostics& diags, bool lenient = false);
+bool readPlanFile(const std::string& path, std::string& text, Diagnostics& diags, bool lenient = false,
+                  std::vector<int>* sourceLines = nullptr);
+
+// The name of an import diagnostic's code (E150..E154, W260), "?" for others:
+// E150 dia-unreadable (not a drawing, damaged gzip or XML), E151
+// dia-link-count (a CE, APE or Drive without exactly one parent or child),
+// E152 dia-bad-value (a name no RobotSense/RobotAction defines, a value
+// that is no number, an unknown comparator), E153 dia-duplicate (a name or ID
+// given twice), E154 dia-bad-name (a name a names line cannot carry),
+// W260 dia-ignored (an object or association that is no part of the plan).
+const char* importRuleName(const std::string& code);
+
+// Points the diagnostics from index `from` on about `path`'s imported text
+// at the drawing's lines instead (no-op for a plan that is no drawing).
+void mapToDrawing(Diagnostics& diags, size_t from, const std::string& path, const std::vector<int>& sourceLines);
 
 // Writes an iVDL drawing (uncompressed Dia XML) of a plan, laid out by
 // Graphviz; every element carries its ID as an `ID` attribute so that
