@@ -559,7 +559,7 @@ std::string describe(const host::PlanDesc& p) {
 
 TEST(DiaRoundTrip, ExportThenImportGivesTheSamePlanForEveryBundledAndCorpusPlan) {
   const std::vector<fs::path> files = planFiles();
-  ASSERT_GE(files.size(), 8u);  // plans/ alone has eight
+  ASSERT_GE(files.size(), fs::is_directory(kCorpus) ? 12u : 8u);  // plans/ has eight, the corpus four more
   if (!fs::is_directory(kCorpus))
     std::cout << "note: the corpus folder " << kCorpus << " is absent: only plans/ is round-tripped\n";
   for (const fs::path& f : files) {
