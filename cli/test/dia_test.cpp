@@ -769,3 +769,22 @@ TEST(DiaImport, LoadErrorsOfADrawingPointAtItsObjects) {
   for (const host::Diagnostic& x : diags) all += x.str() + "\n";
   EXPECT_TRUE(pointed) << "object line " << objectLine << "\n" << all;
 }
+
+TEST(DiaCorpus, InstinctRunOnTheDrawingAndOnWhatImportWroteGiveIdenticalTraces) {
+  REQUIRE_CORPUS();
+  const fs::path out = fs::temp_directory_path() / ("instinct_plan6_" + std::to_string(getpid()) + ".inst");
+  using test::runShell;
+  using test::shellQuote;
+  const std::string dia = shellQuote((kCorpus / "r5/Plan6.dia").string());
+  const std::string scn =
+      shellQuote((fs::path(INSTINCT_SOURCE_DIR) / "firmware" / "scenarios" / "plan6-random-1.scn").string());
+  auto r = runShell(shellQuote(kExe) + " import " + dia + " -o " + shellQuote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = runShell(shellQuote(kExe) + " run " + dia + " --events --scenario " + scn);
+  const auto b = runShell(shellQuote(kExe) + " run " + shellQuote(out.string()) + " --events --scenario " + scn);
+  fs::remove(out);
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_GT(a.out.size(), 10000u);
+  EXPECT_EQ(a.out, b.out);
+}
