@@ -256,7 +256,8 @@ class Importer {
   std::vector<Element> elements_;                // object order
   std::map<std::string, size_t> elementOf_;      // Dia id -> index in elements_
   std::vector<const DiaObject*> senses_, actions_;  // RobotSense / RobotAction, object order
-  std::map<std::string, uint32_t> senseIds_, actionIds_;
+  std::map<std::string, uint32_t> senseIds_, actionIds_;  // by name (the last drawn of a duplicate)
+  std::map<const DiaObject*, uint32_t> ownId_;            // each RobotSense / RobotAction's own ID
 
   // Lines counted from the last offset asked for (objects come in document
   // order), so that a large drawing is read once.
@@ -391,6 +392,7 @@ class Importer {
                        it->second->id + "'s",
                 "the last one drawn names it", "E153");
         ids[o.name] = static_cast<uint32_t>(v);
+        ownId_[&o] = static_cast<uint32_t>(v);
         (sense ? senses_ : actions_).push_back(&o);
       } else if (!o.stereotype.empty()) {
         warn(o, "the stereotype '" + o.stereotype + "' is no iVDL kind: the class is not part of the plan");
@@ -557,8 +559,8 @@ class Importer {
     out << "\n// Names: plan elements, senses, actions\n";
     for (const Element& e : elements_)
       if (!e.obj->name.empty()) out << "PELEM " << e.obj->name << '=' << e.id << "\n";
-    for (const DiaObject* s : senses_) out << "RSENSE " << s->name << '=' << senseIds_[s->name] << "\n";
-    for (const DiaObject* a : actions_) out << "RACTION " << a->name << '=' << actionIds_[a->name] << "\n";
+    for (const DiaObject* s : senses_) out << "RSENSE " << s->name << '=' << ownId_.at(s) << "\n";
+    for (const DiaObject* a : actions_) out << "RACTION " << a->name << '=' << ownId_.at(a) << "\n";
     return out.str();
   }
 };

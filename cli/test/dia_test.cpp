@@ -318,7 +318,7 @@ std::vector<DiaRefusal> refusals() {
         .cls("O3", "Action", "Go")
         .link("O4", "O2", "O3");
     v.push_back({"duplicate sense name", d, "O1 (RobotSense Sonar)", "the sense name 'Sonar' is also O0's",
-                 "PLAN A D 1 2 1 0 8 2 1 1 0 0 0 0"});
+                 "RSENSE Sonar=7"});
   }
   {
     Drawing d;
