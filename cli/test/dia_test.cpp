@@ -322,6 +322,30 @@ std::vector<DiaRefusal> refusals() {
   }
   {
     Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "Competence", "C")
+        .cls("O2", "CompetenceElement", "Leaf", {{"Priority", "3"}})
+        .link("O3", "O0", "O1")
+        .link("O4", "O1", "O2");
+    v.push_back({"CE without a child", d, "O2 (CompetenceElement Leaf)", "no child", "PLAN A E 3 2 0 3 0 0 2 1 1 0"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Main")
+        .cls("O1", "ActionPattern", "P")
+        .cls("O2", "ActionPatternElement", "Loose")
+        .cls("O3", "Action", "Go")
+        .link("O4", "O0", "O1")
+        .link("O5", "O2", "O3");
+    v.push_back({"APE without a parent", d, "O2 (ActionPatternElement Loose)", "no parent", "PLAN A L 3 0 4 1"});
+  }
+  {
+    Drawing d;
+    d.cls("O0", "Drive", "Idle", {{"Priority", "7"}}).cls("O1", "Action", "Go");
+    v.push_back({"Drive without a child", d, "O0 (Drive Idle)", "no child", "PLAN A D 1 0 7 0 0 2 1 1 0 0 0 0"});
+  }
+  {
+    Drawing d;
     d.cls("O0", "Drive", "Main Drive").cls("O1", "Action", "Go").link("O2", "O0", "O1");
     v.push_back({"name with a space", d, "O0 (Drive Main Drive)", "has a space", "PELEM Main Drive=1"});
   }
