@@ -10,6 +10,7 @@ void addRun(CLI::App& app);
 void addInfo(CLI::App& app);
 void addBench(CLI::App& app);
 void addCheck(CLI::App& app);
+void addDia(CLI::App& app);  // import, export, draw
 
 // The command lines of a plan file as the bench firmware receives them:
 // `//` comments cut, blank lines and names lines (PELEM, RACTION, RSENSE:
