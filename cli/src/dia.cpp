@@ -465,7 +465,9 @@ class Importer {
     if (v.size() == 1) return idOf(v[0]);
     wrong(*e.obj,
           std::string("it has ") + (v.empty() ? "no " + std::string(what)
-                                              : std::to_string(v.size()) + " " + what + "s (" + nameList(v) + ")") +
+                                              : std::to_string(v.size()) + " " +
+                                                    (std::string(what) == "child" ? "children" : std::string(what) + "s") +
+                                                    " (" + nameList(v) + ")") +
               ", and needs exactly one",
           std::string(what) + " 0 is written", "E151");
     return 0;

@@ -300,7 +300,7 @@ std::vector<DiaRefusal> refusals() {
         .link("O6", "O1", "O2")
         .link("O7", "O2", "O3")
         .link("O8", "O2", "O4");
-    v.push_back({"APE with two children", d, "O2 (ActionPatternElement Twice)", "2 childs", "PLAN A L 3 2 0 1"});
+    v.push_back({"APE with two children", d, "O2 (ActionPatternElement Twice)", "2 children", "PLAN A L 3 2 0 1"});
   }
   {
     Drawing d;
