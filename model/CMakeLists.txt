@@ -11,6 +11,7 @@ add_library(instinct_model STATIC
   src/pattern.cpp      # §8
   src/timers.cpp       # §9
   src/monitor.cpp      # §10
+  src/snapshot.cpp     # §2: runtime state out and back in
 )
 target_include_directories(instinct_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(instinct_model PUBLIC instinct_host)

@@ -4,6 +4,7 @@
 // objects. Each SPEC section is one function that reads like its text.
 #pragma once
 #include <memory>
+#include <vector>
 
 #include "instinct/engine.h"        // Env, Monitor, MonitorEvent (interfaces only)
 #include "instinct/host/plan_desc.h"
@@ -39,6 +40,26 @@ class Model {
   uint32_t runtimeDrivePriority(uint32_t driveId) const;
 
   host::PlanState state() const;
+
+  // The runtime state of SPEC §2, copied out and back in (snapshot.cpp), so
+  // that a caller can run a cycle, go back, and run it again another way
+  // (instinct check --explore does). Element by element in plan order.
+  struct Snapshot {
+    // What a planner decision can read: drive status, priorities, counters
+    // of the timers, every latch, current CEs and APEs, CE states and retry
+    // counts, APE states, checkForComplete. Two models of one plan with equal
+    // `state` behave alike from there on, whatever the world does.
+    std::vector<uint16_t> state;
+    // What no decision reads: the executions and successes counters (§2) and
+    // the per-cycle `checked` flags (§4 step 1 clears them). May be empty:
+    // restore() then sets them to 0.
+    std::vector<uint16_t> bookkeeping;
+    bool operator==(const Snapshot& o) const { return state == o.state && bookkeeping == o.bookkeeping; }
+  };
+  Snapshot snapshot() const;
+  // s must come from snapshot() of a Model built from the same plan. The
+  // world, the monitor and the monitor flags are not part of it.
+  void restore(const Snapshot& s);
 
  private:
   struct Impl;
