@@ -12,15 +12,24 @@ target_include_directories(instinct_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(instinct_host PUBLIC instinct_core)
 instinct_warnings(instinct_host)
 
+# Part 4 of instinct check: exhaustive exploration on the reference model.
+# Its own library because it needs instinct_model, which needs instinct_host
+# (model/ is defined after this folder; CMake resolves the name when it
+# generates the build).
+add_library(instinct_explore STATIC src/explore.cpp)
+target_link_libraries(instinct_explore PUBLIC instinct_host instinct_model)
+instinct_warnings(instinct_explore)
+
 add_executable(instinct
   src/main.cpp
   src/commands/run.cpp
   src/commands/info.cpp
   src/commands/bench.cpp
-  src/commands/check.cpp)
+  src/commands/check.cpp
+  src/commands/check_explore.cpp)
 # instinct_model (model/) is defined after this folder; CMake resolves the
 # name when it generates the build.
-target_link_libraries(instinct PRIVATE instinct_host instinct_model CLI11::CLI11)
+target_link_libraries(instinct PRIVATE instinct_host instinct_model instinct_explore CLI11::CLI11)
 instinct_warnings(instinct)
 
 # instinct bench: JSON output, and the simavr harness of the bench firmware

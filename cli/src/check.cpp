@@ -64,6 +64,19 @@ const std::vector<CheckRule> kRules = {
      "An OR-group CE whose releaser implies an earlier sibling's: it runs only after that sibling has failed."},
     {"W259", "guard-analysis-incomplete", Severity::Warning,
      "The plan has too many paths for the guard analysis; W250 and W251 were not checked."},
+    // Part 4, `--explore` (host/explore.h).
+    {"E301", "planner-error", Severity::Error,
+     "A reachable plan cycle returns ERROR although no action returned ERROR: the planner's own logic fails "
+     "(exhaustive exploration; the counterexample is a scenario)."},
+    {"E302", "bound-exceeded", Severity::Error,
+     "A reachable plan cycle reads more senses, calls more actions or nests deeper than the part 3 bounds."},
+    {"E303", "property-refuted", Severity::Error,
+     "A --property does not hold: the exploration found a counterexample (a scenario), or no witness at all."},
+    {"E304", "bad-property", Severity::Error, "A --property is not in one of the forms the check knows."},
+    {"W301", "proved-dead", Severity::Warning,
+     "No reachable state runs the element: the complete exploration never executes it."},
+    {"W302", "exploration-incomplete", Severity::Warning,
+     "The exploration reached --max-states before it saw every reachable state: what it did not decide is open."},
 };
 
 // ---------------------------------------------------------------------------

@@ -3,7 +3,7 @@ if(NOT cli_tests)
   return()  # no test files yet
 endif()
 add_executable(cli_tests ${cli_tests})
-target_link_libraries(cli_tests PRIVATE instinct_host GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(cli_tests PRIVATE instinct_host instinct_explore GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE INSTINCT_SHARED_PLANS="${INSTINCT_SHARED_PLANS}"
                                              INSTINCT_PLANS="${PROJECT_SOURCE_DIR}/plans"
                                              INSTINCT_EXE="$<TARGET_FILE:instinct>")

@@ -144,7 +144,8 @@ std::vector<Case> cases() {
 }
 
 // E100 (an unreadable file) is the tool's: see CheckTool.UnreadableFileIsE100.
-const std::set<std::string> kToolOnly = {"E100"};
+// E301-E304, W301 and W302 are part 4's (--explore): explore_test.cpp.
+const std::set<std::string> kToolOnly = {"E100", "E301", "E302", "E303", "E304", "W301", "W302"};
 
 TEST(CheckRules, EveryRuleHasACase) {
   std::set<std::string> covered = kToolOnly;

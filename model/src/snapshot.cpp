@@ -48,10 +48,10 @@ void link(Tape& tape, E*& current, const std::vector<E*>& elements) {
 }  // namespace
 
 // One walk over the runtime state, element by element in plan order, for
-// both directions: `decision` sees what a decision can read, `books` the
-// counters and per-cycle flags.
+// both directions: `decision` sees what a decision can read, `world` the
+// checkForComplete flags, `books` the counters and per-cycle flags.
 template <class Tape>
-void Model::Impl::walkState(Tape& decision, Tape& books) {
+void Model::Impl::walkState(Tape& decision, Tape& world, Tape& books) {
   for (const auto& element : elements) {
     books(element->executions);
     books(element->successes);
@@ -85,25 +85,26 @@ void Model::Impl::walkState(Tape& decision, Tape& books) {
         break;
       }
       case Kind::ActionPatternElement: decision(static_cast<ActionPatternElement&>(*element).state); break;
-      case Kind::Action: decision(static_cast<Action&>(*element).checkForComplete); break;
+      case Kind::Action: world(static_cast<Action&>(*element).checkForComplete); break;
     }
   }
 }
 
 Model::Snapshot Model::snapshot() const {
   Snapshot s;
-  Save decision{s.state}, books{s.bookkeeping};
-  // walk() serves both directions, so it takes the model as writable; Save
-  // only reads it.
-  const_cast<Impl&>(*impl_).walkState(decision, books);
+  Save decision{s.state}, world{s.world}, books{s.bookkeeping};
+  // walkState() serves both directions, so it takes the model as writable;
+  // Save only reads it.
+  const_cast<Impl&>(*impl_).walkState(decision, world, books);
   return s;
 }
 
 void Model::restore(const Snapshot& s) {
-  Load decision{s.state}, books{s.bookkeeping};
+  Load decision{s.state}, world{s.world}, books{s.bookkeeping};
   if (s.state.empty()) throw std::invalid_argument("Model::restore: empty snapshot");
-  impl_->walkState(decision, books);
-  if (decision.next != s.state.size() || (!s.bookkeeping.empty() && books.next != s.bookkeeping.size()))
+  impl_->walkState(decision, world, books);
+  if (decision.next != s.state.size() || (!s.world.empty() && world.next != s.world.size()) ||
+      (!s.bookkeeping.empty() && books.next != s.bookkeeping.size()))
     throw std::invalid_argument("Model::restore: snapshot of another plan");
 }
 

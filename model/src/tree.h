@@ -138,9 +138,10 @@ struct Model::Impl {
   // §9 timers.cpp
   void processTimers(uint16_t t);
   // §2 snapshot.cpp: one walk over the runtime state for Model::snapshot()
-  // and restore(); `decision` sees what a decision reads, `books` the rest.
+  // and restore(); `decision` sees what a decision reads, `world` what only
+  // the world sees, `books` the rest.
   template <class Tape>
-  void walkState(Tape& decision, Tape& books);
+  void walkState(Tape& decision, Tape& world, Tape& books);
   // §10 monitor.cpp
   void emit(Event e, const Element& el) const;
   void emitSense(const Element& owner, const Releaser& r, int16_t value) const;

@@ -34,6 +34,15 @@ Trace run(model::Model& m, const host::Scenario& s) {
   return out;
 }
 
+// "action ID VALUE CHECK -> S" without its CHECK; other lines as they are.
+std::string withoutCheck(const std::string& line) {
+  if (line.rfind("action ", 0) != 0) return line;
+  std::istringstream in(line);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w.size() == 6 ? w[0] + " " + w[1] + " " + w[2] + " " + w[4] + " " + w[5] : line;
+}
+
 TEST(ModelSnapshot, RestoreThenRunGivesTheSameTrace) {
   for (const fs::path& file : plansToTry()) {
     SCOPED_TRACE(file.string());
@@ -64,12 +73,80 @@ TEST(ModelSnapshot, RestoreThenRunGivesTheSameTrace) {
       EXPECT_TRUE(fresh.state() == stateThen);
       EXPECT_EQ(run(fresh, after), original);
 
-      // Decision state only: counters from 0, same trace.
+      // Without the bookkeeping: counters from 0, same trace.
       model::Model lean(p.desc());
-      lean.restore(model::Model::Snapshot{snap.state, {}});
+      lean.restore(model::Model::Snapshot{snap.state, snap.world, {}});
       EXPECT_EQ(run(lean, after), original);
       EXPECT_EQ(lean.snapshot().state, m.snapshot().state);
+      // Decision state only: the same decisions, so the same trace but for
+      // the CHECK column of the actions.
+      model::Model bare(p.desc());
+      bare.restore(model::Model::Snapshot{snap.state, {}, {}});
+      const Trace t = run(bare, after);
+      ASSERT_EQ(t.size(), original.size());
+      for (size_t i = 0; i < t.size(); ++i) EXPECT_EQ(withoutCheck(t[i]), withoutCheck(original[i]));
+      EXPECT_EQ(bare.snapshot().state, m.snapshot().state);
     }
+  }
+}
+
+// The layout model.h documents for Snapshot::state (the explorer relies on
+// it), word by word against state().
+void expectLayout(const host::PlanDesc& plan, const model::Model& m) {
+  const std::vector<uint16_t> w = m.snapshot().state;
+  const host::PlanState st = m.state();
+  size_t i = 0;
+  auto position = [&](uint32_t current) -> uint16_t {
+    if (current == 0) return 0;
+    const host::ElementDesc& child = *plan.find(current);
+    uint16_t k = 0;
+    for (const host::ElementDesc& e : plan.elements)
+      if (e.kind == child.kind && e[1] == child[1]) {
+        ++k;
+        if (e.id() == current) return k;
+      }
+    return 0xFFFF;
+  };
+  for (const host::ElementDesc& e : plan.elements) {
+    const host::ElementState& s = st.elements.at(e.id());
+    switch (e.kind) {
+      case Kind::Drive:
+        EXPECT_EQ(w.at(i++), static_cast<uint16_t>(s.status));
+        EXPECT_EQ(w.at(i++), s.priority);
+        EXPECT_EQ(w.at(i++), s.runtimePriority);
+        EXPECT_EQ(w.at(i++), s.intervalCounter);
+        EXPECT_EQ(w.at(i++), s.rampCounter);
+        EXPECT_EQ(w.at(i++), s.latched);
+        break;
+      case Kind::Competence:
+      case Kind::ActionPattern: EXPECT_EQ(w.at(i++), position(s.current)) << e.id(); break;
+      case Kind::CompetenceElement:
+        EXPECT_EQ(w.at(i++), static_cast<uint16_t>(s.ceState));
+        EXPECT_EQ(w.at(i++), s.retryCount);
+        EXPECT_EQ(w.at(i++), s.latched);
+        break;
+      case Kind::ActionPatternElement: EXPECT_EQ(w.at(i++), static_cast<uint16_t>(s.apeState)); break;
+      case Kind::Action: break;
+    }
+  }
+  EXPECT_EQ(i, w.size());
+}
+
+TEST(ModelSnapshot, StateHasTheDocumentedLayout) {
+  for (const fs::path& file : plansToTry()) {
+    SCOPED_TRACE(file.string());
+    host::HostPlanner<uint16_t> p;
+    host::Diagnostics d;
+    ASSERT_TRUE(p.loadFile(file.string(), /*lenient=*/true, d));
+    model::Model m(p.desc());
+    model::ModelTraceTarget target(m);
+    host::TraceOptions o;
+    uint64_t checked = 0;
+    o.afterCycle = [&](uint64_t, Status) {
+      if (++checked % 7 == 0) expectLayout(p.desc(), m);
+    };
+    host::runScenario(target, parseOrFail(makeScenario(p.desc(), 5, 200), 16), o, [](const std::string&) {});
+    EXPECT_GT(checked, 0u);
   }
 }
 

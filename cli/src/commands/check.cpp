@@ -3,6 +3,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "check_explore.h"
 #include "commands.h"
 #include "instinct/host/check.h"
 #include "instinct/host/plan_file.h"
@@ -78,7 +79,8 @@ nlohmann::ordered_json findingJson(const host::Finding& f) {
   return j;
 }
 
-void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b, int status) {
+void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b, int status,
+               const host::ExploreReport& explored) {
   nlohmann::ordered_json j;
   j["plan"] = o.plan;
   j["names"] = o.names.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.names);
@@ -92,12 +94,13 @@ void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, cons
   j["errors"] = errors;
   j["warnings"] = warnings;
   j["bounds"] = boundsJson(b);
+  j["explore"] = exploreJson(explored);
   j["exit_status"] = status;
   std::cout << j.dump(2) << "\n";
 }
 
 // SARIF 2.1.0: one run, every rule in the driver, one result per finding.
-void printSarif(const std::vector<host::Finding>& fs) {
+void printSarif(const std::vector<host::Finding>& fs, const host::ExploreReport& explored, const std::string& plan) {
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   for (const host::CheckRule& r : host::checkRules())
     rules.push_back({{"id", r.code},
@@ -121,6 +124,7 @@ void printSarif(const std::vector<host::Finding>& fs) {
             {"fullyQualifiedName", std::to_string(f.element)}}});
     results.push_back(r);
   }
+  for (const auto& pass : exploreSarifPasses(explored, plan)) results.push_back(pass);
   nlohmann::ordered_json s = {
       {"$schema", "https://json.schemastore.org/sarif-2.1.0.json"},
       {"version", "2.1.0"},
@@ -134,16 +138,20 @@ void printRules() {
     std::cout << r.code << ' ' << r.name << " (" << severityWord(r.severity) << "): " << r.summary << "\n";
 }
 
-int check(const CheckOptions& o) {
+int check(const CheckOptions& o, const ExploreCliOptions& x) {
   host::PlanBounds bounds;
-  const std::vector<host::Finding> fs = findings(o, bounds);
+  std::vector<host::Finding> fs = findings(o, bounds);
+  // Part 4 (check_explore.cpp): its findings follow the others.
+  const host::ExploreReport explored = runExplore(x, o.plan, o.names, o.ids, o.lenient, fs);
   const int status = host::checkExitStatus(fs, o.strict);
-  if (o.format == "json")
-    printJson(o, fs, bounds, status);
-  else if (o.format == "sarif")
-    printSarif(fs);
-  else
+  if (o.format == "json") {
+    printJson(o, fs, bounds, status, explored);
+  } else if (o.format == "sarif") {
+    printSarif(fs, explored, o.plan);
+  } else {
     printText(fs, bounds);
+    printExploreText(explored, o.plan);
+  }
   return status;
 }
 
@@ -152,6 +160,7 @@ int check(const CheckOptions& o) {
 void addCheck(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
   auto listRules = std::make_shared<bool>(false);
+  auto x = std::make_shared<ExploreCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "check", "Find what is wrong with a plan: SPEC §12 problems, elements that never run, settings with no effect, "
                "ties and contradictory guards. Exit status 0 clean, 1 warnings under --strict, 2 errors");
@@ -163,14 +172,15 @@ void addCheck(CLI::App& app) {
   cmd->add_flag("--strict", o->strict, "exit 1 when there are warnings");
   cmd->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning, as a robot does");
   cmd->add_flag("--rules", *listRules, "list every rule and exit");
-  cmd->callback([o, listRules] {
+  addExploreOptions(*cmd, *x);
+  cmd->callback([o, listRules, x] {
     if (*listRules) {
       printRules();
       setExitCode(0);
       return;
     }
     if (o->plan.empty()) throw CLI::RequiredError("plan");
-    setExitCode(check(*o));
+    setExitCode(check(*o, *x));
   });
 }
 

@@ -45,16 +45,25 @@ class Model {
   // that a caller can run a cycle, go back, and run it again another way
   // (instinct check --explore does). Element by element in plan order.
   struct Snapshot {
-    // What a planner decision can read: drive status, priorities, counters
-    // of the timers, every latch, current CEs and APEs, CE states and retry
-    // counts, APE states, checkForComplete. Two models of one plan with equal
-    // `state` behave alike from there on, whatever the world does.
+    // What a planner decision can read. Two models of one plan with equal
+    // `state` make the same decisions from there on, whatever the world
+    // does. Element by element in plan order: a Drive's status, priority,
+    // runtimePriority, intervalCounter, rampCounter and latch (6 words); a
+    // Competence's or an Action Pattern's current (its position among its
+    // CEs or APEs plus one, 0 for none; 1 word); a CE's state, retryCount
+    // and latch (3 words); an APE's state (1 word); an Action nothing.
     std::vector<uint16_t> state;
-    // What no decision reads: the executions and successes counters (§2) and
-    // the per-cycle `checked` flags (§4 step 1 clears them). May be empty:
+    // What only the world sees: each Action's checkForComplete (§6), passed
+    // to executeAction and read by no decision. May be empty: restore() then
+    // clears them.
+    std::vector<uint16_t> world;
+    // What no one reads: the executions and successes counters (§2) and the
+    // per-cycle `checked` flags (§4 step 1 clears them). May be empty:
     // restore() then sets them to 0.
     std::vector<uint16_t> bookkeeping;
-    bool operator==(const Snapshot& o) const { return state == o.state && bookkeeping == o.bookkeeping; }
+    bool operator==(const Snapshot& o) const {
+      return state == o.state && world == o.world && bookkeeping == o.bookkeeping;
+    }
   };
   Snapshot snapshot() const;
   // s must come from snapshot() of a Model built from the same plan. The
