@@ -359,8 +359,9 @@ const Status kOutcomes[4] = {SUCCESS, FAIL, IN_PROGRESS, ERROR};
 
 class Explorer {
  public:
-  Explorer(const PlanDesc& plan, const std::vector<Property>& properties, const ExploreOptions& options)
-      : plan_(plan), options_(options), model_(plan), index_(plan.maxId() + 1u, -1) {
+  Explorer(const PlanDesc& plan, const std::vector<Property>& properties, const ExploreOptions& options,
+           const Names& names)
+      : plan_(plan), options_(options), names_(names), model_(plan), index_(plan.maxId() + 1u, -1) {
     for (size_t i = 0; i < plan.elements.size(); ++i) index_[plan.elements[i].id()] = static_cast<int>(i);
     for (const Property& p : properties) {
       PropertyResult r;
@@ -381,7 +382,10 @@ class Explorer {
     model_.attachMonitor(&monitor_);
     model_.setGlobalMonitorFlags(kAllEvents);
     for (size_t i = 0; i < results_.size(); ++i)
-      if (results_[i].property.type == Property::DriveRunsWithin) automata_.push_back(i);
+      if (results_[i].property.type == Property::DriveRunsWithin) {
+        automata_.push_back(i);
+        automatonReleasers_.push_back(releaserOf(*plan.find(results_[i].property.drive)));
+      }
   }
 
   Exploration run() {
@@ -432,7 +436,7 @@ class Explorer {
       if (!x.complete) r.verdict = Verdict::Incomplete;
       else r.verdict = r.property.reachability() ? Verdict::Refuted : Verdict::Proved;
       if (x.complete && r.property.reachability())
-        r.detail = "no reachable state runs drive " + std::to_string(r.property.drive);
+        r.detail = "no reachable state runs " + label(r.property.drive);
     }
     for (size_t i = 0; i < plan_.elements.size(); ++i)
       if (!executedEver_[i]) x.notSeen.push_back(plan_.elements[i].id());
@@ -461,11 +465,13 @@ class Explorer {
 
   const PlanDesc& plan_;
   const ExploreOptions& options_;
+  const Names& names_;
   model::Model model_;
   Monitor monitor_;
   std::vector<int> index_;  // element ID -> plan order index
   std::vector<PropertyResult> results_;
   std::vector<size_t> automata_;  // results_ indexes of DriveRunsWithin, in key order
+  std::vector<Releaser> automatonReleasers_;  // their drives' releasers
   std::map<uint32_t, std::vector<int16_t>> classes_;
   std::vector<uint32_t> propertySenses_;  // chosen before each cycle: a property reads them
   bool timers_ = false;
@@ -714,6 +720,10 @@ class Explorer {
     return 0;
   }
   static bool decided(const PropertyResult& r) { return r.verdict != Verdict::Incomplete; }
+  std::string label(uint32_t id) const {
+    const ElementDesc* e = plan_.find(id);
+    return std::string(e ? kindShort(e->kind) : "element") + " " + names_.element(id);
+  }
 
   Step currentStep() const {
     Step s;
@@ -763,7 +773,7 @@ class Explorer {
     next.resize(stateWords_ + automata_.size(), 0);
     for (size_t a = 0; a < automata_.size(); ++a) {
       const Property& p = results_[automata_[a]].property;
-      const Releaser rel = releaserOf(*plan_.find(p.drive));
+      const Releaser& rel = automatonReleasers_[a];
       const bool held = rel.holds(senseNow(rel.sense)) && !ran(index_[p.drive]);
       next[stateWords_ + a] = held ? static_cast<uint16_t>(std::min<uint32_t>(from[stateWords_ + a] + 1u, p.cycles)) : 0;
     }
@@ -783,7 +793,7 @@ class Explorer {
           if (statusOf(result_) == ERROR && !actionError_)
             conclude(i, Verdict::Refuted, node,
                      "the plan returns ERROR and no action returned ERROR" +
-                         (firstError_ ? " (the error starts at element " + std::to_string(firstError_) + ")"
+                         (firstError_ ? " (the error starts at " + label(firstError_) + ")"
                                       : std::string()),
                      firstError_);
           break;
@@ -805,8 +815,8 @@ class Explorer {
           for (uint32_t a : p.actions)
             if (ran(index_[a]) && compare(senseNow(p.sense), p.op, p.value)) {
               conclude(i, Verdict::Refuted, node,
-                       "action element " + std::to_string(a) + " runs while sense " + std::to_string(p.sense) +
-                           " = " + std::to_string(senseNow(p.sense)),
+                       label(a) + " runs while sense " + names_.sense(p.sense) + " = " +
+                           std::to_string(senseNow(p.sense)),
                        a);
               break;
             }
@@ -868,10 +878,11 @@ std::vector<Property> builtInProperties(const PlanDesc& plan) {
   return v;
 }
 
-Exploration explore(const PlanDesc& plan, const std::vector<Property>& user, const ExploreOptions& options) {
+Exploration explore(const PlanDesc& plan, const std::vector<Property>& user, const ExploreOptions& options,
+                    const Names& names) {
   std::vector<Property> all = builtInProperties(plan);
   all.insert(all.end(), user.begin(), user.end());
-  return Explorer(plan, all, options).run();
+  return Explorer(plan, all, options, names).run();
 }
 
 std::string pathScenario(const PropertyResult& r, const std::string& planFile) {
@@ -972,7 +983,7 @@ ExploreReport explorePlan(const ExploreRequest& rq) {
   if (!out.findings.empty()) return out;
 
   out.ran = true;
-  out.exploration = explore(plan, user, rq.options);
+  out.exploration = explore(plan, user, rq.options, names);
   Exploration& x = out.exploration;
   std::vector<std::string> open;
   for (PropertyResult& r : x.results) {

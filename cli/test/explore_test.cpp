@@ -24,6 +24,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The state limit for the corpus: Plan6 and DiaPlan3 do not finish in it
+// (they end incomplete), and a sanitizer build is many times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr size_t kCorpusStates = 2000;
+#else
+constexpr size_t kCorpusStates = 20000;
+#endif
+
 ExploreReport exploreText(const std::string& plan, const std::vector<std::string>& properties = {},
                           size_t maxStates = 100000, const std::string& dir = "", int idBits = 8) {
   ExploreRequest rq;
@@ -558,7 +566,7 @@ TEST(Explore, EveryBundledPlanExploresToAVerdict) {
     rq.planText = text.str();
     rq.idBits = item.ids;
     rq.lenient = item.lenient;
-    rq.options.maxStates = 20000;
+    rq.options.maxStates = kCorpusStates;
     ExploreReport r;
     ASSERT_NO_THROW(r = explorePlan(rq));
     ASSERT_TRUE(r.ran);

@@ -116,8 +116,9 @@ struct Exploration {
 };
 
 // Explores the plan (well formed) with the built-in properties and the
-// user's.
-Exploration explore(const PlanDesc& plan, const std::vector<Property>& user, const ExploreOptions& options);
+// user's; the names serve the details.
+Exploration explore(const PlanDesc& plan, const std::vector<Property>& user, const ExploreOptions& options,
+                    const Names& names = Names());
 
 // The path as a scenario file: a comment header naming the property and the
 // plan, then per step the sense and action lines that change the world,
