@@ -23,6 +23,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "instinct/host/plan_file.h"
@@ -451,8 +452,8 @@ class Explorer {
   struct Choice {
     enum Type : uint8_t { Tick, Sense, Action } type = Tick;
     uint32_t id = 0;        // sense or action ID
-    uint16_t pick = 0;      // the alternative taken
-    uint16_t arity = 1;
+    uint32_t pick = 0;      // the alternative taken
+    uint32_t arity = 1;
     bool prunable = false;  // a sense a releaser reads first: equivalent classes are skipped
     std::vector<bool> tried;
     std::vector<int> readers;  // element indexes of the releasers that read it in this subtree
@@ -600,12 +601,18 @@ class Explorer {
 
   // The next choice of this step: the one the choice vector holds, or a new
   // branch point taking its first alternative.
-  uint16_t consult(Choice::Type type, uint32_t id, size_t arity, bool prunable) {
-    if (nextChoice_ < choices_.size()) return choices_[nextChoice_++].pick;
+  uint32_t consult(Choice::Type type, uint32_t id, size_t arity, bool prunable) {
+    if (nextChoice_ < choices_.size()) {
+      // The same choices so far, the same run so far: the model is
+      // deterministic, so the run asks the same question here.
+      const Choice& c = choices_[nextChoice_++];
+      if (c.type != type || c.id != id) throw std::logic_error("explore: a re-run took another path");
+      return c.pick;
+    }
     Choice c;
     c.type = type;
     c.id = id;
-    c.arity = static_cast<uint16_t>(arity);
+    c.arity = static_cast<uint32_t>(arity);
     c.prunable = prunable;
     if (prunable) c.tried.assign(arity, false);
     choices_.push_back(std::move(c));
@@ -699,7 +706,7 @@ class Explorer {
           if (!c.tried[j] && (j == c.pick || signature(v[j]) == ran)) c.tried[j] = true;
         for (size_t j = 0; j < c.arity; ++j)
           if (!c.tried[j]) {
-            c.pick = static_cast<uint16_t>(j);
+            c.pick = static_cast<uint32_t>(j);
             return true;
           }
       } else if (c.pick + 1u < c.arity) {

@@ -16,7 +16,8 @@ void addExploreOptions(CLI::App& cmd, ExploreCliOptions& o) {
                "plan's thresholds cut, each action S/F/P/E, the timer ticking or not); prove or refute no ERROR from "
                "the planner, the part 3 bounds, and which elements can ever run");
   cmd.add_option("--max-states", o.maxStates, "state limit of --explore; beyond it the verdict is incomplete")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd.add_option("--property", o.properties,
                  "a property to prove (implies --explore; repeatable): \"drive X can run\", \"action A never runs "
                  "while sense S < V\" (or <= > >= = !=), \"whenever drive X's releaser holds for N cycles, X runs\"; "

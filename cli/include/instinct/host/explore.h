@@ -7,8 +7,11 @@
 // classes (cut by the plan's own thresholds and hysteresis edges, so that
 // every value of a class behaves alike for every releaser), each action call
 // each of its four outcomes, and before the cycle the timer ticks
-// (processTimers(1)) or not, when the plan has an interval or a ramp. The
-// host's priority commands (SPEC §11) are not explored. States are compared
+// (processTimers(1)) or not, when the plan has an interval or a ramp.
+// Within one cycle a sense keeps the value it was first read with (as a
+// scenario gives it, and as part 2's guard reasoning assumes). The host's
+// priority commands (SPEC §11) are not explored, nor data bits in action
+// results. States are compared
 // by the model's runtime state without its counters (no decision reads
 // them) and the state of the property automata.
 //
