@@ -371,6 +371,7 @@ class Explorer {
     }
     collectClasses();
     layOut();
+    for (const ElementDesc& e : plan.elements) releasers_.push_back(hasReleaser(e.kind) ? releaserOf(e) : Releaser());
     for (const ElementDesc* d : plan.ofKind(Kind::Drive))
       if ((*d)[drive_field::interval] != 0 || (*d)[drive_field::rampInterval] != 0) timers_ = true;
     Env env;
@@ -473,6 +474,7 @@ class Explorer {
   std::vector<PropertyResult> results_;
   std::vector<size_t> automata_;  // results_ indexes of DriveRunsWithin, in key order
   std::vector<Releaser> automatonReleasers_;  // their drives' releasers
+  std::vector<Releaser> releasers_;           // per element in plan order (TR for none)
   std::map<uint32_t, std::vector<int16_t>> classes_;
   std::vector<uint32_t> propertySenses_;  // chosen before each cycle: a property reads them
   bool timers_ = false;
@@ -498,7 +500,7 @@ class Explorer {
   size_t reads_ = 0, calls_ = 0;
   int depth_ = 0, maxDepth_ = 0;
   uint32_t firstError_ = 0;
-  model::Model::Snapshot snap_;
+  model::Model::Snapshot snap_, after_;
 
   void collectClasses() {
     std::map<uint32_t, std::set<int32_t>> points;
@@ -693,17 +695,18 @@ class Explorer {
   bool advance() {
     while (!choices_.empty()) {
       Choice& c = choices_.back();
-      if (c.prunable) {
+      if (c.prunable && options_.pruneClasses) {
         // Every class no reader tells apart from the one just run ran alike.
         const std::vector<int16_t>& v = classes(c.id);
-        auto signature = [&](int16_t value) {
-          std::vector<uint32_t> s;
-          for (int r : c.readers) s.push_back(releaserOf(plan_.elements[static_cast<size_t>(r)]).signature(value));
-          return s;
+        auto alike = [&](int16_t a, int16_t b) {
+          for (int r : c.readers) {
+            const Releaser& rel = releasers_[static_cast<size_t>(r)];
+            if (rel.signature(a) != rel.signature(b)) return false;
+          }
+          return true;
         };
-        const std::vector<uint32_t> ran = signature(v[c.pick]);
         for (size_t j = 0; j < c.arity; ++j)
-          if (!c.tried[j] && (j == c.pick || signature(v[j]) == ran)) c.tried[j] = true;
+          if (!c.tried[j] && (j == c.pick || alike(v[j], v[c.pick]))) c.tried[j] = true;
         for (size_t j = 0; j < c.arity; ++j)
           if (!c.tried[j]) {
             c.pick = static_cast<uint32_t>(j);
@@ -775,8 +778,9 @@ class Explorer {
   // decisions see it, then each automaton's count of cycles in a row in
   // which its drive's releaser held and the drive did not run (at most N).
   void successor(const Key& from, Key& next) {
-    next = model_.snapshot().state;
-    canonical(next);
+    model_.snapshot(after_);
+    next.assign(after_.state.begin(), after_.state.end());
+    if (options_.canonicalStates) canonical(next);
     next.resize(stateWords_ + automata_.size(), 0);
     for (size_t a = 0; a < automata_.size(); ++a) {
       const Property& p = results_[automata_[a]].property;

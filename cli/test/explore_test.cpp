@@ -585,6 +585,71 @@ TEST(Explore, EveryBundledPlanExploresToAVerdict) {
   }
 }
 
+// The reductions change how much is run, never what is found: without
+// them, the same verdicts, the same dead elements, and (without the class
+// pruning alone) the same states.
+TEST(Explore, TheReductionsFindWhatTheFullSearchFinds) {
+  std::vector<std::pair<std::string, std::string>> plans = {
+      {"quirks", kQuirks},      {"planner error", kPlannerError}, {"guarded action", kGuardedAction},
+      {"starving", kStarving},  {"edge", kEdge},                  {"contradictory CE", kContradictoryCE}};
+  for (const auto& e : fs::directory_iterator(INSTINCT_PLANS))
+    if (e.path().extension() == ".inst") {
+      std::ifstream in(e.path());
+      std::stringstream text;
+      text << in.rdbuf();
+      plans.push_back({e.path().filename().string(), text.str()});
+    }
+  size_t prunedRuns = 0, fullRuns = 0, canonicalStates = 0, fullStates = 0;
+  for (const auto& [name, text] : plans)
+    for (bool withProperties : {false, true}) {
+      SCOPED_TRACE(name + (withProperties ? ", with properties" : ""));
+      HostPlanner<uint8_t> p;
+      Diagnostics d;
+      ASSERT_TRUE(p.loadText(text, name, false, d));
+      // With properties: every drive can run, and runs within 2 cycles of
+      // its releaser holding (which makes every sense a drive reads one
+      // chosen before the cycle, where classes are not pruned).
+      std::vector<Property> user;
+      for (const ElementDesc* drive : p.desc().ofKind(Kind::Drive)) {
+        if (!withProperties) break;
+        const std::string id = std::to_string(drive->id());
+        for (const std::string& text : {"drive " + id + " can run",
+                                        "whenever drive " + id + "'s releaser holds for 2 cycles, " + id + " runs"}) {
+          Property x;
+          std::string error;
+          ASSERT_TRUE(parseProperty(text, p.desc(), p.names(), x, error)) << error;
+          user.push_back(x);
+        }
+      }
+      ExploreOptions reduced, noPruning, nothing;
+      noPruning.pruneClasses = false;
+      nothing.pruneClasses = false;
+      nothing.canonicalStates = false;
+      const Exploration a = explore(p.desc(), user, reduced), b = explore(p.desc(), user, noPruning),
+                        c = explore(p.desc(), user, nothing);
+      ASSERT_TRUE(a.complete && b.complete && c.complete);
+      EXPECT_EQ(a.states, b.states);
+      EXPECT_LE(a.cycles, b.cycles);
+      EXPECT_LE(b.states, c.states);
+      for (const Exploration* x : {&b, &c}) {
+        EXPECT_EQ(x->neverRun, a.neverRun);
+        ASSERT_EQ(x->results.size(), a.results.size());
+        for (size_t i = 0; i < a.results.size(); ++i) {
+          EXPECT_EQ(x->results[i].verdict, a.results[i].verdict) << a.results[i].property.text;
+          EXPECT_EQ(x->results[i].path.size(), a.results[i].path.size()) << a.results[i].property.text;
+        }
+      }
+      prunedRuns += a.cycles;
+      fullRuns += b.cycles;
+      canonicalStates += a.states;
+      fullStates += c.states;
+    }
+  std::cout << "[ explore  ] cycles run " << prunedRuns << " with class pruning, " << fullRuns << " without; states "
+            << canonicalStates << " canonical, " << fullStates << " exact\n";
+  EXPECT_LT(prunedRuns, fullRuns);
+  EXPECT_LT(canonicalStates, fullStates);
+}
+
 // --- the tool ------------------------------------------------------------------------
 
 TEST(Explore, TheToolsOutputsAndExitStatuses) {

@@ -92,11 +92,18 @@ void Model::Impl::walkState(Tape& decision, Tape& world, Tape& books) {
 
 Model::Snapshot Model::snapshot() const {
   Snapshot s;
+  snapshot(s);
+  return s;
+}
+
+void Model::snapshot(Snapshot& s) const {
+  s.state.clear();
+  s.world.clear();
+  s.bookkeeping.clear();
   Save decision{s.state}, world{s.world}, books{s.bookkeeping};
   // walkState() serves both directions, so it takes the model as writable;
   // Save only reads it.
   const_cast<Impl&>(*impl_).walkState(decision, world, books);
-  return s;
 }
 
 void Model::restore(const Snapshot& s) {

@@ -105,6 +105,11 @@ struct ExploreOptions {
   size_t maxStates = 200000;
   // Called at most four times a second while the exploration runs.
   std::function<void(const ExploreProgress&)> progress;
+  // The two reductions, on unless a test compares without them: skip a
+  // sense's value class that every releaser that read it would treat as one
+  // already run; forget in the state key what no decision reads.
+  bool pruneClasses = true;
+  bool canonicalStates = true;
 };
 
 struct Exploration {

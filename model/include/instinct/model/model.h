@@ -66,6 +66,7 @@ class Model {
     }
   };
   Snapshot snapshot() const;
+  void snapshot(Snapshot& into) const;  // the same, reusing into's memory
   // s must come from snapshot() of a Model built from the same plan. The
   // world, the monitor and the monitor flags are not part of it.
   void restore(const Snapshot& s);
