@@ -401,8 +401,16 @@ class Explorer {
     states_.insert(root, 0);
     bool full = false;
     size_t done = 0;
+    // Breadth first: states [levelStart, levelEnd) are `level` cycles from
+    // the start, and every path of `level` cycles has been checked once all
+    // states of the levels before have been run from.
+    size_t level = 0, levelEnd = 1;
     Key from;
     for (; done < states_.size() && !full; ++done) {
+      if (done == levelEnd) {
+        ++level;
+        levelEnd = states_.size();
+      }
       from.assign(states_.key(done), states_.key(done) + root.size());
       choices_.clear();
       do {
@@ -424,6 +432,7 @@ class Explorer {
     }
     Exploration x;
     x.complete = !full;
+    x.depthChecked = full ? level : 0;
     x.states = states_.size();
     x.cycles = cycles_;
     x.classes = classes_;

@@ -492,6 +492,23 @@ TEST(Explore, TheStateLimitGivesIncomplete) {
   EXPECT_TRUE(hasFinding(limited, "W302"));
   EXPECT_FALSE(hasFinding(limited, "W301"));
   EXPECT_TRUE(limited.exploration.neverRun.empty());
+  EXPECT_GT(limited.exploration.depthChecked, 0u);
+  EXPECT_EQ(exploreText(text.str(), {}, 1).exploration.depthChecked, 0u) << "one state: no path checked in full";
+  // Bounded model checking: a violation 3 cycles deep is found once every
+  // path of 3 cycles is checked, and not before.
+  for (size_t limit = 1; limit < 40; ++limit) {
+    const ExploreReport k = exploreText(kStarving, {"whenever drive Low's releaser holds for 3 cycles, Low runs"}, limit);
+    const PropertyResult& p = result(k, "whenever drive Low's releaser holds for 3 cycles, Low runs");
+    if (k.exploration.complete || k.exploration.depthChecked >= 3) {
+      EXPECT_EQ(p.verdict, Verdict::Refuted) << limit;
+    }
+    if (p.verdict == Verdict::Refuted) {
+      EXPECT_EQ(p.path.size(), 3u);
+    }
+    if (!k.exploration.complete && k.exploration.depthChecked < 2) {
+      EXPECT_EQ(p.verdict, Verdict::Incomplete) << limit;
+    }
+  }
   const ExploreReport full = exploreText(text.str());
   EXPECT_TRUE(full.exploration.complete);
   EXPECT_GT(full.exploration.states, 100u);

@@ -61,8 +61,11 @@ host::ExploreReport runExplore(const ExploreCliOptions& o, const std::string& pl
 }
 
 namespace {
-std::string verdictText(const host::PropertyResult& r, size_t states) {
-  if (r.verdict == host::Verdict::Incomplete) return "incomplete after " + std::to_string(states) + " states";
+std::string verdictText(const host::PropertyResult& r, size_t states, size_t depth) {
+  if (r.verdict == host::Verdict::Incomplete)
+    return "incomplete after " + std::to_string(states) + " states (" +
+           (r.property.reachability() ? "no witness within " : "holds on every path of up to ") +
+           std::to_string(depth) + " cycles)";
   return host::verdictName(r.verdict);
 }
 }  // namespace
@@ -71,9 +74,12 @@ void printExploreText(const host::ExploreReport& r, const std::string& plan) {
   if (!r.ran) return;
   const host::Exploration& x = r.exploration;
   std::cout << "explore: " << x.states << " states, " << x.cycles << " cycles run, "
-            << (x.complete ? "complete" : "incomplete (--max-states)") << ", " << x.seconds << " s\n";
+            << (x.complete ? "complete"
+                           : "incomplete (--max-states), every path of up to " + std::to_string(x.depthChecked) +
+                                 " cycles checked")
+            << ", " << x.seconds << " s\n";
   for (const host::PropertyResult& p : x.results) {
-    std::cout << plan << ": " << verdictText(p, x.states) << ": " << p.property.text;
+    std::cout << plan << ": " << verdictText(p, x.states, x.depthChecked) << ": " << p.property.text;
     if (!p.detail.empty() && p.verdict != host::Verdict::Incomplete) std::cout << ": " << p.detail;
     if (!p.path.empty())
       std::cout << " [" << (p.verdict == host::Verdict::Proved ? "witness" : "counterexample") << ": "
@@ -96,6 +102,7 @@ nlohmann::ordered_json exploreJson(const host::ExploreReport& r) {
   j["complete"] = x.complete;
   j["states"] = x.states;
   j["cycles"] = x.cycles;
+  j["depth_checked"] = x.complete ? nullptr : nlohmann::ordered_json(x.depthChecked);
   j["seconds"] = x.seconds;
   j["properties"] = nlohmann::ordered_json::array();
   for (const host::PropertyResult& p : x.results) {

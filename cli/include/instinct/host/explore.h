@@ -116,6 +116,9 @@ struct Exploration {
   bool complete = false;  // every reachable state was explored
   size_t states = 0;      // distinct states found
   size_t cycles = 0;      // plan cycles run (every combination of choices, from every state)
+  // When incomplete: every path of up to this many cycles from the start
+  // was checked (bounded model checking to that depth); 0 when complete.
+  size_t depthChecked = 0;
   double seconds = 0;
   std::vector<PropertyResult> results;  // the built-ins, then the user's, in order
   std::vector<uint32_t> notSeen;        // elements no explored cycle executes, plan order
