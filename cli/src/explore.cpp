@@ -191,9 +191,15 @@ class PropertyParser {
     if (w_.empty()) return fail(error, "it is empty; expected `drive X can run`, `action A never runs while sense S < V` "
                                        "or `whenever drive X's releaser holds for N cycles, X runs`");
     const std::string first = w_[0];
-    if (first == "drive") {
-      p.type = Property::DriveCanRun;
-      return drive(1, p.drive, error) && keyword(2, "can", error) && keyword(3, "run", error) && end(4, error);
+    static const std::map<std::string, int> kKinds = {
+        {"drive", int(Kind::Drive)},          {"competence", int(Kind::Competence)},
+        {"ce", int(Kind::CompetenceElement)}, {"pattern", int(Kind::ActionPattern)},
+        {"ape", int(Kind::ActionPatternElement)}, {"action", int(Kind::Action)},
+        {"element", -1}};
+    if (kKinds.count(first) && (first != "action" || at(2) == "can")) {
+      p.type = Property::CanRun;
+      return element(1, kKinds.at(first), p.element, error) && keyword(2, "can", error) && keyword(3, "run", error) &&
+             end(4, error);
     }
     if (first == "action") {
       p.type = Property::ActionNeverWhile;
@@ -229,7 +235,8 @@ class PropertyParser {
       if (again != p.drive) return fail(error, "expected the same drive again, found " + found(8));
       return keyword(9, "runs", error) && end(10, error);
     }
-    return fail(error, "expected `drive`, `action` or `whenever`, found " + found(0));
+    return fail(error, "expected `drive`, `competence`, `ce`, `pattern`, `ape`, `action`, `element` or `whenever`, found " +
+                           found(0));
   }
 
  private:
@@ -260,6 +267,19 @@ class PropertyParser {
     if (e && e->kind == Kind::Drive) return true;
     return fail(error, (x.empty() ? std::string("expected a drive, found the end")
                                   : "`" + x + "` is no drive of the plan (a drive's name or element ID)"));
+  }
+  // An element of the kind (-1: any) by its name or ID.
+  bool element(size_t i, int kind, uint32_t& id, std::string& error) {
+    const std::string& x = at(i);
+    int64_t n = 0;
+    id = 0;
+    if (number(x, n) && n > 0 && n <= plan_.maxId()) id = static_cast<uint32_t>(n);
+    else byName(names_.elements, x, id);
+    const ElementDesc* e = id ? plan_.find(id) : nullptr;
+    if (e && (kind < 0 || int(e->kind) == kind)) return true;
+    const std::string what = kind < 0 ? "element" : kindName(static_cast<Kind>(kind));
+    return fail(error, x.empty() ? "expected the " + what + ", found the end"
+                                 : "`" + x + "` is no " + what + " of the plan (its name or element ID)");
   }
   bool action(size_t i, std::vector<uint32_t>& ids, std::string& error) {
     const std::string& x = at(i);
@@ -447,7 +467,7 @@ class Explorer {
       if (!x.complete) r.verdict = Verdict::Incomplete;
       else r.verdict = r.property.reachability() ? Verdict::Refuted : Verdict::Proved;
       if (x.complete && r.property.reachability())
-        r.detail = "no reachable state runs " + label(r.property.drive);
+        r.detail = "no reachable state runs " + label(r.property.element);
     }
     for (size_t i = 0; i < plan_.elements.size(); ++i)
       if (!executedEver_[i]) x.notSeen.push_back(plan_.elements[i].id());
@@ -828,8 +848,8 @@ class Explorer {
             conclude(i, Verdict::Refuted, node,
                      "the plan nests " + std::to_string(maxDepth_) + " competences and patterns");
           break;
-        case Property::DriveCanRun:
-          if (ran(index_[p.drive])) conclude(i, Verdict::Proved, node, "the drive runs", p.drive);
+        case Property::CanRun:
+          if (ran(index_[p.element])) conclude(i, Verdict::Proved, node, label(p.element) + " runs", p.element);
           break;
         case Property::ActionNeverWhile:
           for (uint32_t a : p.actions)
@@ -1034,7 +1054,7 @@ ExploreReport explorePlan(const ExploreRequest& rq) {
                 "report it: planBounds is meant to hold for any world");
         break;
       default:
-        finding("E303", r.property.type == Property::DriveCanRun ? 0 : r.element,
+        finding("E303", r.property.type == Property::CanRun ? r.property.element : r.element,
                 "\"" + r.property.text + "\" is refuted: " + r.detail + where,
                 r.path.empty() ? "see the W301 findings for what never runs" : "replay the counterexample with instinct run");
         break;

@@ -328,6 +328,20 @@ TEST(Explore, AgreesWithPart2OnAContradictoryCE) {
   const std::vector<Finding> part2 = checkPlan(rq);
   ASSERT_TRUE(std::any_of(part2.begin(), part2.end(), [](const Finding& f) { return f.rule == "W250" && f.element == 11; }));
   EXPECT_EQ(deadOf(r), (std::set<uint32_t>{11, 20}));
+  // "X can run" for any kind of element.
+  const ExploreReport q = exploreText(kContradictoryCE, {"ce 11 can run", "action 20 can run", "ce 12 can run",
+                                                         "competence 10 can run", "element 22 can run"});
+  EXPECT_EQ(result(q, "ce 11 can run").verdict, Verdict::Refuted);
+  EXPECT_TRUE(hasFinding(q, "E303", 11));
+  EXPECT_EQ(result(q, "action 20 can run").verdict, Verdict::Refuted);
+  EXPECT_EQ(result(q, "competence 10 can run").verdict, Verdict::Proved);
+  EXPECT_EQ(result(q, "element 22 can run").verdict, Verdict::Proved);
+  const PropertyResult& w = result(q, "ce 12 can run");
+  ASSERT_EQ(w.verdict, Verdict::Proved);
+  replayBoth(kContradictoryCE, w, [](const std::vector<ReplayCycle>& cycles) {
+    EXPECT_TRUE(hasExact(cycles.back(), "event executed 12")) << joined(cycles);
+  });
+  EXPECT_FALSE(exploreText(kContradictoryCE, {"ce 1 can run"}).ran) << "1 is a drive";
 }
 
 // Every quirk of part 2 that makes an element dead, in one plan.

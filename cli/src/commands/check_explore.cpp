@@ -19,7 +19,8 @@ void addExploreOptions(CLI::App& cmd, ExploreCliOptions& o) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd.add_option("--property", o.properties,
-                 "a property to prove (implies --explore; repeatable): \"drive X can run\", \"action A never runs "
+                 "a property to prove (implies --explore; repeatable): \"drive X can run\" (or competence, ce, pattern, ape, "
+                 "action, element), \"action A never runs "
                  "while sense S < V\" (or <= > >= = !=), \"whenever drive X's releaser holds for N cycles, X runs\"; "
                  "X, A, S by name or number");
   cmd.add_option("--counterexample", o.counterexampleDir,

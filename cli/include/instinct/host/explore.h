@@ -39,25 +39,26 @@ struct Property {
     SenseReadBound,   // no cycle reads more senses than planBounds().senseReads
     ActionCallBound,  // ... calls more actions than planBounds().actionCalls
     NestingBound,     // ... nests deeper than planBounds().nesting
-    DriveCanRun,      // "drive X can run": some reachable cycle runs drive X
+    CanRun,           // "drive X can run" (or ce, action, ...): some reachable cycle runs X
     ActionNeverWhile, // "action A never runs while sense S < v"
     DriveRunsWithin,  // "whenever drive X's releaser holds for N cycles, X runs"
   };
   Type type = NoPlannerError;
   std::string text;  // as given, or the built-in's wording
   std::string slug;  // the counterexample's file name, without .scn
-  uint32_t drive = 0;              // DriveCanRun, DriveRunsWithin: its element ID
+  uint32_t element = 0;            // CanRun: X's element ID
+  uint32_t drive = 0;              // DriveRunsWithin: its element ID
   std::vector<uint32_t> actions;   // ActionNeverWhile: the Action elements meant
   uint32_t sense = 0;              // ActionNeverWhile
   std::string op;                  // ActionNeverWhile: < <= > >= = !=
   int32_t value = 0;               // ActionNeverWhile
   uint32_t cycles = 0;             // DriveRunsWithin: N
   size_t bound = 0;                // the bound properties
-  bool reachability() const { return type == DriveCanRun; }
+  bool reachability() const { return type == CanRun; }
 };
 
 // The user's properties, one per --property:
-//   drive X can run
+//   drive X can run      (or competence, ce, pattern, ape, action, element)
 //   action A never runs while sense S OP V      (OP: < <= > >= = !=)
 //   whenever drive X's releaser holds for N cycles, X runs
 // X, A and S are names (PELEM, RACTION, RSENSE) or numbers: a drive's
@@ -88,7 +89,7 @@ struct PropertyResult {
   Property property;
   Verdict verdict = Verdict::Incomplete;
   // Refuted: the shortest path to the violation, which happens in its last
-  // cycle; DriveCanRun proved: the shortest path to a cycle that runs the
+  // cycle; CanRun proved: the shortest path to a cycle that runs the
   // drive. Empty otherwise (and for "can run" refuted by a complete search).
   std::vector<Step> path;
   uint32_t element = 0;      // the element at fault, when one is (0: none)
