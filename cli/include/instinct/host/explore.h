@@ -12,8 +12,11 @@
 // scenario gives it, and as part 2's guard reasoning assumes). The host's
 // priority commands (SPEC §11) are not explored, nor data bits in action
 // results. States are compared
-// by the model's runtime state without its counters (no decision reads
-// them) and the state of the property automata.
+// by the model's runtime state as the decisions see it (Snapshot::state,
+// with the latches, CE states and APE states that no rule will read set to
+// one value) and the state of the property automata. An exploration that
+// reaches its state limit still checked every path of up to
+// Exploration::depthChecked cycles.
 //
 // Properties: built in, no ERROR from the planner's own logic, and no cycle
 // beyond the bounds of part 3 (planBounds); every element that no explored
