@@ -28,8 +28,10 @@ namespace {
 // (they end incomplete), and a sanitizer build is many times slower.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr size_t kCorpusStates = 2000;
+constexpr uint32_t kMadeUpPlans = 15;
 #else
 constexpr size_t kCorpusStates = 20000;
+constexpr uint32_t kMadeUpPlans = 60;
 #endif
 
 ExploreReport exploreText(const std::string& plan, const std::vector<std::string>& properties = {},
@@ -679,6 +681,120 @@ TEST(Explore, TheReductionsFindWhatTheFullSearchFinds) {
             << canonicalStates << " canonical, " << fullStates << " exact\n";
   EXPECT_LT(prunedRuns, fullRuns);
   EXPECT_LT(canonicalStates, fullStates);
+}
+
+// Made-up plans: small, full of quirks (equal priorities, priority 0 and
+// 255, order 255, retries, hysteresis either way, intervals, ramps), each
+// explored with and without the reductions. They must find the same, every
+// counterexample and witness must replay on the model and the core, and
+// part 2's dead elements must be proved dead.
+std::string madeUpPlan(uint32_t seed) {
+  uint64_t state = seed * 6364136223846793005ull + 1442695040888963407ull;
+  auto below = [&](uint32_t n) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<int>((state >> 33) % n);
+  };
+  auto pick = [&](std::initializer_list<int> v) { return *(v.begin() + below(static_cast<uint32_t>(v.size()))); };
+  std::ostringstream o;
+  o << kRoom;
+  int id = 0;
+  std::vector<int> children;  // actions, patterns, competences made so far
+  auto releaser = [&](bool drive) {
+    std::ostringstream r;
+    const int cmp = pick({2, 2, 3, 3, 0, 1, 4, 5});
+    r << 1 + below(2) << " " << cmp << " " << below(8) - 2 << " "
+      << (drive ? pick({0, 0, 2, -2}) : pick({0, 0, 2})) << " " << pick({0, 0, 3});
+    return r.str();
+  };
+  for (int a = 0; a < 3; ++a) {
+    o << "A A " << ++id << " " << a + 1 << " 0\n";
+    children.push_back(id);
+  }
+  for (int p = 0, n = below(3); p < n; ++p) {
+    const int ap = ++id;
+    o << "A P " << ap << "\n";
+    for (int k = 0, m = 1 + below(3); k < m; ++k)
+      o << "A L " << ++id << " " << ap << " " << children[static_cast<size_t>(below(3))] << " "
+        << pick({1, 1, 2, 3, 255}) << "\n";
+    children.push_back(ap);
+  }
+  for (int c = 0, n = below(3); c < n; ++c) {
+    const int comp = ++id;
+    o << "A C " << comp << " " << below(2) << "\n";
+    for (int k = 0, m = 1 + below(3); k < m; ++k)
+      o << "A E " << ++id << " " << comp << " " << children[static_cast<size_t>(below(static_cast<uint32_t>(children.size())))]
+        << " " << pick({1, 1, 2, 3, 0, 255}) << " " << pick({0, 0, 1, 2}) << " " << releaser(false) << "\n";
+    children.push_back(comp);
+  }
+  for (int d = 0, n = 1 + below(3); d < n; ++d)
+    o << "A D " << ++id << " " << children[static_cast<size_t>(below(static_cast<uint32_t>(children.size())))] << " "
+      << pick({1, 2, 3, 3, 0}) << " " << pick({0, 0, 0, 2}) << " " << releaser(true) << " " << pick({0, 0, 1}) << " "
+      << pick({0, 0, 16}) << " " << pick({0, 0, 0, 2}) << "\n";
+  return o.str();
+}
+
+TEST(Explore, MadeUpPlansFindTheSameEveryWayAndReplay) {
+  size_t explored = 0, refutations = 0, dead = 0, part2Dead = 0;
+  for (uint32_t seed = 1; seed <= kMadeUpPlans; ++seed) {
+    const std::string text = madeUpPlan(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ":\n" + text);
+    HostPlanner<uint8_t> p;
+    Diagnostics d;
+    ASSERT_TRUE(p.loadText(text, "made-up.inst", false, d)) << (d.empty() ? "" : d[0].str());
+    std::vector<Property> user;
+    for (const ElementDesc* drive : p.desc().ofKind(Kind::Drive)) {
+      Property x;
+      std::string error;
+      const std::string id = std::to_string(drive->id());
+      ASSERT_TRUE(parseProperty("whenever drive " + id + "'s releaser holds for 2 cycles, " + id + " runs", p.desc(),
+                                p.names(), x, error));
+      user.push_back(x);
+      ASSERT_TRUE(parseProperty("action 1 never runs while sense 1 > 3", p.desc(), p.names(), x, error));
+      user.push_back(x);
+    }
+    ExploreOptions reduced, nothing;
+    reduced.maxStates = nothing.maxStates = 20000;
+    nothing.pruneClasses = nothing.canonicalStates = false;
+    const Exploration a = explore(p.desc(), user, reduced);
+    if (!a.complete) continue;
+    const Exploration c = explore(p.desc(), user, nothing);
+    if (!c.complete) continue;
+    ++explored;
+    EXPECT_EQ(a.neverRun, c.neverRun);
+    ASSERT_EQ(a.results.size(), c.results.size());
+    for (size_t i = 0; i < a.results.size(); ++i) {
+      const PropertyResult& r = a.results[i];
+      EXPECT_EQ(r.verdict, c.results[i].verdict) << r.property.text;
+      EXPECT_EQ(r.path.size(), c.results[i].path.size()) << r.property.text;
+      if (r.path.empty()) continue;
+      ++refutations;
+      // Both engines run the path to its end with the same trace (the
+      // properties' own replays are the tests above); an ERROR path ends
+      // in result E.
+      const std::string scn = pathScenario(r, "made-up.inst");
+      const std::vector<ReplayCycle> onModel = replay(text, scn, true), onCore = replay(text, scn, false);
+      ASSERT_EQ(onModel.size(), r.path.size());
+      EXPECT_EQ(joined(onModel), joined(onCore)) << r.property.text;
+      if (r.property.type == Property::NoPlannerError) {
+        EXPECT_TRUE(hasLine(onModel.back(), "result E")) << joined(onModel);
+      }
+    }
+    dead += a.neverRun.size();
+    CheckRequest rq;
+    rq.planFile = "made-up.inst";
+    rq.planText = text;
+    const std::set<uint32_t> deadSet(a.neverRun.begin(), a.neverRun.end());
+    for (const Finding& f : checkPlan(rq)) {
+      static const std::set<std::string> kDead = {"W202", "W204", "W210", "W211", "W250"};
+      if (!kDead.count(f.rule)) continue;
+      ++part2Dead;
+      EXPECT_TRUE(deadSet.count(f.element)) << f.rule << " " << f.message;
+    }
+  }
+  std::cout << "[ explore  ] " << explored << " made-up plans explored completely both ways, " << refutations
+            << " paths replayed, " << dead << " elements proved dead, " << part2Dead << " of them by part 2 too\n";
+  EXPECT_GE(explored, kMadeUpPlans / 2);
+  EXPECT_GT(refutations, 0u);
 }
 
 // --- the tool ------------------------------------------------------------------------
