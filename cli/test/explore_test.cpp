@@ -29,9 +29,11 @@ namespace {
 #if defined(__SANITIZE_ADDRESS__)
 constexpr size_t kCorpusStates = 2000;
 constexpr uint32_t kMadeUpPlans = 15;
+constexpr size_t kMadeUpStates = 2000;
 #else
 constexpr size_t kCorpusStates = 20000;
 constexpr uint32_t kMadeUpPlans = 60;
+constexpr size_t kMadeUpStates = 20000;
 #endif
 
 ExploreReport exploreText(const std::string& plan, const std::vector<std::string>& properties = {},
@@ -753,7 +755,7 @@ TEST(Explore, MadeUpPlansFindTheSameEveryWayAndReplay) {
       user.push_back(x);
     }
     ExploreOptions reduced, nothing;
-    reduced.maxStates = nothing.maxStates = 20000;
+    reduced.maxStates = nothing.maxStates = kMadeUpStates;
     nothing.pruneClasses = nothing.canonicalStates = false;
     const Exploration a = explore(p.desc(), user, reduced);
     if (!a.complete) continue;
