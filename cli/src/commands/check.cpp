@@ -5,6 +5,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "check_explore.h"
 #include "check_target.h"
 #include "commands.h"
 #include "instinct/host/check.h"
@@ -193,7 +194,7 @@ nlohmann::ordered_json findingJson(const host::Finding& f) {
 }
 
 void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, const host::PlanBounds& b,
-               const Measured& m, int status) {
+               const Measured& m, int status, const host::ExploreReport& explored) {
   const TargetBounds* t = m.target;
   nlohmann::ordered_json j;
   j["plan"] = o.plan;
@@ -214,12 +215,13 @@ void printJson(const CheckOptions& o, const std::vector<host::Finding>& fs, cons
                                {"sense_reads", m.host.senseReads},
                                {"action_calls", m.host.actionCalls}};
   j["target"] = t ? targetJson(*t) : nlohmann::ordered_json(o.target);
+  j["explore"] = exploreJson(explored);
   j["exit_status"] = status;
   std::cout << j.dump(2) << "\n";
 }
 
 // SARIF 2.1.0: one run, every rule in the driver, one result per finding.
-void printSarif(const std::vector<host::Finding>& fs) {
+void printSarif(const std::vector<host::Finding>& fs, const host::ExploreReport& explored, const std::string& plan) {
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   for (const host::CheckRule& r : host::checkRules())
     rules.push_back({{"id", r.code},
@@ -243,6 +245,7 @@ void printSarif(const std::vector<host::Finding>& fs) {
             {"fullyQualifiedName", std::to_string(f.element)}}});
     results.push_back(r);
   }
+  for (const auto& pass : exploreSarifPasses(explored, plan)) results.push_back(pass);
   nlohmann::ordered_json s = {
       {"$schema", "https://json.schemastore.org/sarif-2.1.0.json"},
       {"version", "2.1.0"},
@@ -294,11 +297,13 @@ bool within(const char* what, double bound, double measured) {
   return false;
 }
 
-int check(const CheckOptions& o) {
+int check(const CheckOptions& o, const ExploreCliOptions& x) {
   host::CheckRequest rq;
   host::PlanBounds bounds;
   host::PlanDesc plan;
-  const std::vector<host::Finding> fs = findings(o, rq, bounds, plan);
+  std::vector<host::Finding> fs = findings(o, rq, bounds, plan);
+  // Part 4 (check_explore.cpp): its findings follow the others.
+  const host::ExploreReport explored = runExplore(x, o.plan, o.names, o.ids, o.lenient, fs);
   int status = host::checkExitStatus(fs, o.strict);
   Measured m;
   std::vector<host::Scenario> worlds;
@@ -329,12 +334,13 @@ int check(const CheckOptions& o) {
   }
   m.target = target.get();
   if (o.format == "json") {
-    printJson(o, fs, bounds, m, status);
+    printJson(o, fs, bounds, m, status, explored);
   } else if (o.format == "sarif") {
-    printSarif(fs);
+    printSarif(fs, explored, o.plan);
   } else {
     printText(fs, bounds, m);
     if (target) printTargetText(*target);
+    printExploreText(explored, o.plan);
   }
   return status;
 }
@@ -344,6 +350,7 @@ int check(const CheckOptions& o) {
 void addCheck(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
   auto listRules = std::make_shared<bool>(false);
+  auto x = std::make_shared<ExploreCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "check", "Find what is wrong with a plan: SPEC §12 problems, elements that never run, settings with no effect, "
                "ties and contradictory guards. Exit status 0 clean, 1 warnings under --strict, 2 errors");
@@ -370,14 +377,15 @@ void addCheck(CLI::App& app) {
   cmd->add_option("--worlds", o->worlds, "random worlds of 300 plan cycles to measure the bounds in (default 8)")
       ->check(CLI::Range(0, 1000));
   cmd->add_flag("--rules", *listRules, "list every rule and exit");
-  cmd->callback([o, listRules] {
+  addExploreOptions(*cmd, *x);
+  cmd->callback([o, listRules, x] {
     if (*listRules) {
       printRules();
       setExitCode(0);
       return;
     }
     if (o->plan.empty()) throw CLI::RequiredError("plan");
-    setExitCode(check(*o));
+    setExitCode(check(*o, *x));
   });
 }
 
