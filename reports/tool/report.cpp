@@ -258,7 +258,8 @@ void loadInfo(Context& c, PlanItem& p) {
 // when it only loads so, with its names file (PLAN-Names.inst) when there is
 // one. Exit status 1 and 2 are findings, not failures.
 void checkPlan(Context& c, PlanItem& p) {
-  std::vector<std::string> cmd = {c.instinct, "check", p.file, "--format", "json", "--ids",
+  // With part 4, the exploration, at its default state limit.
+  std::vector<std::string> cmd = {c.instinct, "check", p.file, "--format", "json", "--explore", "--ids",
                                   std::to_string(p.loads ? p.ids() : 16)};
   if (p.lenient) cmd.push_back("--lenient");
   fs::path names = fs::path(p.file).parent_path() / (fs::path(p.file).stem().string() + "-Names.inst");
@@ -519,6 +520,21 @@ class Table {
 };
 
 std::string n0(double x) { return fmtNum(x, 0); }
+
+// An exploration's verdicts in a few words: "4 proved, 223 states", or
+// "incomplete at 200,000 states (every path of 3 cycles)".
+std::string explored(const json& e) {
+  if (!e.is_object()) return "-";
+  std::map<std::string, int> verdicts;
+  for (const json& p : e["properties"]) verdicts[p["verdict"].get<std::string>()]++;
+  std::string v;
+  for (const auto& [verdict, n] : verdicts) v += (v.empty() ? "" : ", ") + std::to_string(n) + " " + verdict;
+  v += ", " + n0(e["states"].get<double>()) + " states";
+  if (!e["complete"].get<bool>() && e["depth_checked"].is_number())
+    v += " (every path of " + n0(e["depth_checked"].get<double>()) + " cycles)";
+  return v;
+}
+
 std::string n1(double x) { return fmtNum(x, 1); }
 std::string n2(double x) { return fmtNum(x, 2); }
 // Bytes per element: as many decimals as it has, up to 3 (4, 0.125, 9.125).
@@ -847,13 +863,17 @@ std::string markdown(Context& c, double seconds) {
         "cli/test/check_target_test.cpp runs the bench firmware on every plan under its scenarios and random worlds "
         "and holds every measured cycle and stack to these bounds; its log gives the tightness. In brackets: the "
         "largest value `check` measured in its eight random worlds of 300 plan cycles (host core for sense reads "
-        "and action calls, the bench firmware in simavr for the rest).\n\n";
+        "and action calls, the bench firmware in simavr for the rest). *Explored*: `--explore`, every reachable "
+        "runtime state on the reference model (each sense over the value classes the plan's thresholds and bands cut, "
+        "each action's four outcomes, the timer ticking or not), up to 200,000 states: the four built-in properties "
+        "(no ERROR from the planner's own logic, and the three bounds above) proved, or how deep every path was "
+        "checked when the limit stopped it; a complete exploration also proves which elements are dead (W301).\n\n";
   Table ck({"plan", "errors", "warnings", "rules", "nesting", "sense reads", "action calls", "stack ≤ (2560)",
-            "CPU cycles ≤ (2560)", "plan cycles/s ≥"},
-           "lrrlrrrrrr");
+            "CPU cycles ≤ (2560)", "plan cycles/s ≥", "explored"},
+           "lrrlrrrrrrl");
   for (const PlanItem& p : c.plans) {
     if (p.check.is_null()) {
-      ck.row({p.label, "-", "-", "did not run", "-", "-", "-", "-", "-", "-"});
+      ck.row({p.label, "-", "-", "did not run", "-", "-", "-", "-", "-", "-", "-"});
       continue;
     }
     const json& b = p.check["bounds"];
@@ -879,7 +899,7 @@ std::string markdown(Context& c, double seconds) {
             list.empty() ? "none" : list, b.is_object() ? n0(b["nesting"].get<double>()) : std::string("-"), bound("sense_reads"),
             bound("action_calls"),
             onTarget("stack_bytes", "max_stack_bytes"), onTarget("cycles", "max_cycles"),
-            onTarget("plan_cycles_per_second", nullptr)});
+            onTarget("plan_cycles_per_second", nullptr), explored(p.check["explore"])});
   }
   md << ck.str() << "\n";
   for (const PlanItem& p : c.plans) {
