@@ -257,17 +257,7 @@ class PropertyParser {
   bool end(size_t i, std::string& error) {
     return i >= w_.size() ? true : fail(error, "unexpected " + found(i) + " after the end of the property");
   }
-  bool drive(size_t i, uint32_t& id, std::string& error) {
-    const std::string& x = at(i);
-    int64_t n = 0;
-    id = 0;
-    if (number(x, n) && n > 0 && n <= plan_.maxId()) id = static_cast<uint32_t>(n);
-    else byName(names_.elements, x, id);
-    const ElementDesc* e = id ? plan_.find(id) : nullptr;
-    if (e && e->kind == Kind::Drive) return true;
-    return fail(error, (x.empty() ? std::string("expected a drive, found the end")
-                                  : "`" + x + "` is no drive of the plan (a drive's name or element ID)"));
-  }
+  bool drive(size_t i, uint32_t& id, std::string& error) { return element(i, int(Kind::Drive), id, error); }
   // An element of the kind (-1: any) by its name or ID.
   bool element(size_t i, int kind, uint32_t& id, std::string& error) {
     const std::string& x = at(i);
