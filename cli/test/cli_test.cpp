@@ -130,6 +130,17 @@ std::string corpus(const std::string& rel) { return std::string(INSTINCT_SHARED_
 
 // ------------------------------------------------------------------- run
 
+TEST_F(Cli, ScenarioOptionsTakeOneFileEachSoThePlanMayComeLast) {
+  const std::string plan = file("p.inst", kPlan), scn = file("s.scn", "sense 4 9\ncycle 3\n");
+  const Result b = run("bench --scenario " + shellQuote(scn) + " --scenario " + shellQuote(scn) +
+                       " --target host --repeat 1 --format json " + shellQuote(plan));
+  EXPECT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.out.find("\"cycles\": 6"), std::string::npos) << b.out;  // both scenarios ran
+  const Result c = run("check --worlds 0 --scenario " + shellQuote(scn) + " " + shellQuote(plan));
+  EXPECT_EQ(c.status, 0) << c.err;
+  EXPECT_NE(c.out.find("in 1 world (3 plan cycles)"), std::string::npos) << c.out;
+}
+
 TEST_F(Cli, RunPrintsExactlyTheTraceOnStdout) {
   const Result r = run("run " + file("p.inst", kPlan) + " --scenario " + file("s.scenario", kScenario));
   EXPECT_EQ(r.status, 0) << r.err;

@@ -678,6 +678,7 @@ void addBench(CLI::App& app) {
   b->add_option("--scenario", o->scenarios, "scenario file; repeat for several (figures are pooled)")
       ->required()
       ->expected(1)
+      ->allow_extra_args(false)  // one file per --scenario: the plan may follow
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->check(CLI::ExistingFile);
   b->add_option("--target", o->target, "host, atmega2560 or atmega328p")

@@ -95,7 +95,7 @@ void printTargetText(const TargetBounds& t) {
             << thousands(static_cast<uint64_t>(t.rate())) << " plan cycles a second at " << t.frequency / 1000000
             << " MHz, callbacks excluded\n";
   if (t.measuredScenarios)
-    std::cout << "  measured in simavr in " << t.measuredScenarios << " worlds (" << thousands(t.measuredCycles)
+    std::cout << "  measured in simavr in " << t.measuredScenarios << (t.measuredScenarios == 1 ? " world (" : " worlds (") << thousands(t.measuredCycles)
               << " plan cycles): up to " << thousands(t.maxCycles) << " CPU cycles (bound "
               << times(static_cast<double>(t.cycles), static_cast<double>(t.maxCycles)) << " that), stack up to "
               << t.maxStack << " bytes with the monitor off and on ("
@@ -127,7 +127,7 @@ void printText(const std::vector<host::Finding>& fs, const host::PlanBounds& b, 
               << b.senseReads << " sense reads, " << b.actionCalls << " action call" << (b.actionCalls == 1 ? "" : "s")
               << "\n";
   if (b.known && m.host.scenarios)
-    std::cout << "  measured on this host's core in " << m.host.scenarios << " worlds (" << thousands(m.host.cycles)
+    std::cout << "  measured on this host's core in " << m.host.scenarios << (m.host.scenarios == 1 ? " world (" : " worlds (") << thousands(m.host.cycles)
               << " plan cycles): up to " << m.host.senseReads << " sense reads (bound "
               << times(static_cast<double>(b.senseReads), static_cast<double>(m.host.senseReads)) << " that), "
               << m.host.actionCalls << " action call" << (m.host.actionCalls == 1 ? "" : "s") << " ("
