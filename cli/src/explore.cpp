@@ -27,6 +27,7 @@
 #include <tuple>
 
 #include "instinct/host/plan_file.h"
+#include "instinct/host/trace.h"
 #include "instinct/model/model.h"
 
 namespace instinct::host {
@@ -868,8 +869,6 @@ class Explorer {
   }
 };
 
-std::string statusWord(Status s) { return std::string(1, "FSPE"[statusOf(s)]); }
-
 }  // namespace
 
 const char* verdictName(Verdict v) {
@@ -936,7 +935,7 @@ std::string pathScenario(const PropertyResult& r, const std::string& planFile) {
     }
     for (const auto& [id, st] : step.actions) {
       const Status before = actions.count(id) ? actions[id] : SUCCESS;
-      if (before != st) s << "action " << id << " " << statusWord(st) << "\n";
+      if (before != st) s << "action " << id << " " << statusLetter(st) << "\n";
       actions[id] = st;
     }
     if (step.tick) s << "timers 1\n";
