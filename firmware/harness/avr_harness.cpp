@@ -106,6 +106,8 @@ void merge(Profile& into, const Profile& from) {
     a.calls += b.calls;
     a.stack = std::max(a.stack, b.stack);
   }
+  if (into.byAddress.size() < from.byAddress.size()) into.byAddress.resize(from.byAddress.size());
+  for (size_t i = 0; i < from.byAddress.size(); ++i) into.byAddress[i] += from.byAddress[i];
 }
 
 ElfInfo readElf(const std::string& path) {
@@ -233,6 +235,7 @@ struct Profiler {
     const int32_t f = at(pc0);
     phase->cycles += cycles;
     fns[f].self += cycles;
+    if (pc0 < phase->byAddress.size()) phase->byAddress[pc0] += cycles;
     // Inclusive: the instruction counts for its function and every function
     // on the stack as it was while it ran (a CALL is the caller's, a RET the
     // callee's), each once however deep it recurses.
@@ -621,8 +624,10 @@ Run run(const Session& s) {
       return r;
     }
     r.functions = info.functions;
-    for (Profile* pr : {&r.planProfile, &r.loadProfile, &r.timersProfile})
+    for (Profile* pr : {&r.planProfile, &r.loadProfile, &r.timersProfile}) {
       pr->functions.assign(r.functions.size() + 1, ProfileFunction());
+      pr->byAddress.assign(avr->flashend + 1u, 0);
+    }
     // One instruction per avr_run (simavr's default; the profile needs it).
     avr->run_cycle_limit = 1;
     prof.setUp(avr, r.functions);

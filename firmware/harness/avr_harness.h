@@ -84,6 +84,9 @@ struct Profile {
   // Indexed like ElfInfo::functions, with one more at the end for addresses
   // no symbol covers; empty when not profiled.
   std::vector<ProfileFunction> functions;
+  // Cycles per flash byte address of the instruction that took them (to read
+  // against avr-objdump -d); empty when not profiled.
+  std::vector<uint64_t> byAddress;
 };
 // Adds `from` to `into` (the same ELF's profiles, e.g. of several scenarios).
 void merge(Profile& into, const Profile& from);

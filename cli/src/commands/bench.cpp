@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -54,6 +55,7 @@ struct BenchOptions {
   bool events = false;
   int repeat = 0;  // host: 0 picks a number
   bool profile = false;  // AVR: cycles, calls and stack per function
+  std::string profileAddresses;  // AVR: and cycles per instruction address, to this file
 };
 
 // --- figures --------------------------------------------------------------------
@@ -497,7 +499,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     else
       s.planLines = l.lines;
     s.events = o.events;
-    s.profile = o.profile;
+    s.profile = o.profile || !o.profileAddresses.empty();
     avrbench::Run r = avrbench::run(s);
     if (!r.error.empty()) {
       std::cerr << "instinct bench: " << o.target << ", " << o.scenarios[i] << ": " << r.error << "\n";
@@ -625,6 +627,18 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     addProfile(j, rep.text, first.functions,
                {"profile_timers", "timers", "processTimers", "call", &timersProfile, sum(timers)});
   }
+  if (!o.profileAddresses.empty()) {
+    std::ofstream out(o.profileAddresses);
+    const std::pair<const char*, const avrbench::Profile*> phases[] = {
+        {"plan", &planProfile}, {"load", &first.loadProfile}, {"timers", &timersProfile}};
+    for (const auto& ph : phases)
+      for (size_t a = 0; a < ph.second->byAddress.size(); ++a)
+        if (ph.second->byAddress[a]) out << ph.first << " " << std::hex << a << std::dec << " " << ph.second->byAddress[a] << "\n";
+    if (!out) {
+      std::cerr << "instinct bench: cannot write " << o.profileAddresses << "\n";
+      return 1;
+    }
+  }
   return 0;
 }
 #endif
@@ -640,7 +654,7 @@ int bench(const BenchOptions& o) {
   rep.j["ids"] = o.ids;
   rep.j["events"] = o.events;
   int rc = 0;
-  if (o.profile && o.target == "host") {
+  if ((o.profile || !o.profileAddresses.empty()) && o.target == "host") {
     std::cerr << "instinct bench: --profile is for the AVR targets\n";
     return 1;
   }
@@ -693,6 +707,9 @@ void addBench(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   b->add_flag("--profile", o->profile,
               "AVR: cycles, calls and stack per function of the firmware (plan cycles, load, processTimers)");
+  b->add_option("--profile-addresses", o->profileAddresses,
+                 "AVR: write the cycles of each instruction address (hex), by phase, to this file, to read "
+                 "against avr-objdump -d");
   b->callback([o] { setExitCode(o->ids == 8 ? bench<uint8_t>(*o) : bench<uint16_t>(*o)); });
 }
 
