@@ -12,6 +12,7 @@ endif()
 
 option(INSTINCT_SANITIZE "Build the host code with AddressSanitizer and UBSan" OFF)
 option(INSTINCT_FIRMWARE "Build the AVR firmware (needs avr-g++ and AVR Libc)" ON)
+option(INSTINCT_FUZZ "Build the libFuzzer harnesses (needs clang; ctest -L fuzz runs them)" OFF)
 option(INSTINCT_BENCH "Build the host benchmarks (bench/; skipped without Google Benchmark)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -22,6 +23,15 @@ include(CTest)
 set(INSTINCT_SHARED_PLANS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/plans" CACHE PATH
     "Folder of the real 2016 plans (tests skip, saying so, when it is absent)")
 
+if(INSTINCT_FUZZ)
+  # Every library with libFuzzer's coverage, so the harnesses see the
+  # parsers' branches, and with the sanitizers the fuzzers run under.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "INSTINCT_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(INSTINCT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

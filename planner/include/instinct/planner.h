@@ -393,6 +393,8 @@ class Planner {
                                                          kindIndex(Kind::ActionPatternElement)};
     for (uint8_t w = 0; w < 3; ++w) {
       const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      // None of the kind: its base may be null, and null + 1 is undefined.
+      if (engine_.plan_.n(k) == 0) continue;
       const bool isDrive = k == Kind::Drive;
       const uint8_t stride = RecordSize<Id>::at(k);
       uint8_t* childAt = rec(k, 0) + sizeof(Id);
