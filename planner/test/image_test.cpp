@@ -311,8 +311,10 @@ TEST(Image_Attach, RefusesCorruptedImages) {
   };
   const size_t drive0 = recordOffset(c, Kind::Drive, 0);
   const size_t ce0 = recordOffset(c, Kind::CompetenceElement, 0);
-  // The nodes' firsts close the image: patterns', then competences'.
-  const size_t firstC0 = good.size() - c[Kind::Competence];
+  // The nodes' firsts (patterns', then competences'), then their levels and
+  // the CRC close the image.
+  const size_t nodes = static_cast<size_t>(c[Kind::ActionPattern]) + c[Kind::Competence];
+  const size_t firstC0 = good.size() - kImageCrcBytes - nodes - c[Kind::Competence];
   const uint8_t handles = static_cast<uint8_t>(c[Kind::Action] + c[Kind::ActionPattern] + c[Kind::Competence]);
   const Corruption cases[] = {
       {"magic", [](std::vector<uint8_t>& i) { i[0] = 'X'; }},
@@ -332,16 +334,20 @@ TEST(Image_Attach, RefusesCorruptedImages) {
       {"CEs not sorted by priority", [=](std::vector<uint8_t>& i) { i[ce0 + 2] = 0; }},
       {"first competence's run not at 0", [=](std::vector<uint8_t>& i) { i[firstC0] = 1; }},
   };
-  for (const Corruption& k : cases) {
-    SCOPED_TRACE(k.what);
-    std::vector<uint8_t> bad = good;
-    k.apply(bad);
-    Attached<uint8_t> a;
-    EXPECT_FALSE(a.attach(bad));
-    ASSERT_EQ(a.problems.list.size(), 1u);
-    EXPECT_EQ(a.problems.list[0].code, ProblemCode::BadImage);
-    EXPECT_EQ(a.planner.runPlan(), ERROR);
-  }
+  // Each as it is (the CRC no longer matches, or the header is wrong), and
+  // resealed with a matching CRC, so the structure checks see it too.
+  for (const Corruption& k : cases)
+    for (const bool reseal : {false, true}) {
+      SCOPED_TRACE(std::string(k.what) + (reseal ? ", resealed" : ""));
+      std::vector<uint8_t> bad = good;
+      k.apply(bad);
+      if (reseal && bad.size() == good.size()) sealImageBytes(bad.data(), bad.size());
+      Attached<uint8_t> a;
+      EXPECT_FALSE(a.attach(bad));
+      ASSERT_EQ(a.problems.list.size(), 1u);
+      EXPECT_EQ(a.problems.list[0].code, ProblemCode::BadImage);
+      EXPECT_EQ(a.planner.runPlan(), ERROR);
+    }
 }
 
 TEST(Image_Attach, RefusesAnImageOfTheOtherIdWidth) {
@@ -361,6 +367,12 @@ TEST(Image_Attach, RefusesACycle) {
   const Counts<uint8_t> c = source.core().counts();
   img[recordOffset(c, Kind::CompetenceElement, 1) + 1] =
       static_cast<uint8_t>(c[Kind::Action] + c[Kind::ActionPattern] + 0);
+  Attached<uint8_t> unsealed;
+  EXPECT_FALSE(unsealed.attach(img));  // the CRC says the image was changed
+  ASSERT_EQ(unsealed.problems.list.size(), 1u);
+  EXPECT_EQ(unsealed.problems.list[0].code, ProblemCode::BadImage);
+  // Resealed, the CRC matches, and the levels cannot prove it acyclic.
+  sealImageBytes(img.data(), img.size());
   Attached<uint8_t> a;
   EXPECT_FALSE(a.attach(img));
   ASSERT_FALSE(a.problems.list.empty());
@@ -389,6 +401,62 @@ TEST(Image_Attach, RefusedImageLeavesThePreviousOneRunning) {
   std::vector<uint16_t> rt2(64);
   EXPECT_FALSE(a.planner.attach(bad.data(), bad.size(), reinterpret_cast<uint8_t*>(rt2.data()), rt2.size() * 2));
   EXPECT_TRACE(imageTrace(a.planner, "cycle\n", false), kSmallTrace);
+}
+
+TEST(Image_Attach, RefusedImageLeavesTheRunningStateUntouchedInItsOwnBuffer) {
+  // A robot has one runtime buffer: an image it refuses is offered the
+  // buffer the running image uses, and must not write a byte of it.
+  Loaded<> source(kSmall);
+  const std::vector<uint8_t> good = imageOf(source.host);
+  Attached<uint8_t> a, twin;
+  ASSERT_TRUE(a.attach(good));
+  ASSERT_TRUE(twin.attach(good));
+  imageTrace(a.planner, "cycle 3\n", false);
+  imageTrace(twin.planner, "cycle 3\n", false);
+  const std::vector<uint16_t> before = a.rt;
+  std::vector<uint8_t> cyclic = good;
+  const Counts<uint8_t> c = source.core().counts();
+  cyclic[recordOffset(c, Kind::CompetenceElement, 1) + 1] = static_cast<uint8_t>(c[Kind::Action] + c[Kind::ActionPattern]);
+  sealImageBytes(cyclic.data(), cyclic.size());
+  std::vector<uint8_t> flipped = good;
+  flipped[good.size() / 2] ^= 4;
+  for (const std::vector<uint8_t>* bad : {&cyclic, &flipped}) {
+    EXPECT_FALSE(a.planner.attach(bad->data(), bad->size(), reinterpret_cast<uint8_t*>(a.rt.data()), a.rt.size() * 2));
+    EXPECT_EQ(a.rt, before);
+  }
+  EXPECT_EQ(imageTrace(a.planner, "cycle 4\n", false), imageTrace(twin.planner, "cycle 4\n", false));
+}
+
+TEST(Image_Attach, EveryBitFlipIsDetected) {
+  for (const std::string& text : {kSmall, richPlan(0, 255)}) {
+    Loaded<> source(text);
+    const std::vector<uint8_t> good = imageOf(source.host);
+    ASSERT_GT(RamImagePlanner<uint8_t>::checkImage(good.data(), good.size()), 0u);
+    size_t flips = 0, undetected = 0;
+    for (size_t byte = 0; byte < good.size(); ++byte)
+      for (uint8_t bit = 0; bit < 8; ++bit) {
+        std::vector<uint8_t> bad = good;
+        bad[byte] = static_cast<uint8_t>(bad[byte] ^ (1u << bit));
+        ++flips;
+        if (RamImagePlanner<uint8_t>::checkImage(bad.data(), bad.size())) ++undetected;
+      }
+    EXPECT_EQ(flips, good.size() * 8);
+    EXPECT_EQ(undetected, 0u);
+  }
+}
+
+TEST(Image_Attach, LevelsGiveThePlannersNesting) {
+  for (const std::string& text : {kSmall, richPlan(0, 255)}) {
+    Loaded<> source(text);
+    const std::vector<uint8_t> img = imageOf(source.host);
+    EXPECT_EQ(RamImagePlanner<uint8_t>::checkImage(img.data(), img.size()), source.core().nestingLevels());
+  }
+}
+
+TEST(Image_Crc, IsZlibsCrc32) {
+  const char* s = "123456789";
+  EXPECT_EQ(crc32Of<RamMem>(reinterpret_cast<const uint8_t*>(s), 9), 0xCBF43926u);
+  EXPECT_EQ(crc32Of<RamMem>(reinterpret_cast<const uint8_t*>(s), 0), 0u);
 }
 
 TEST(Image_Write, RefusesABufferTooSmall) {

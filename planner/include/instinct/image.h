@@ -3,20 +3,35 @@
 //
 // Layout (little-endian): 'I' 'P', format version, ID width in bytes, six
 // 16-bit element counts in Kind order, the 16-bit plan ID, then each kind's
-// records in Kind order, in linked form, then the nodes' firsts (plan.h).
+// records in Kind order, in linked form, the nodes' firsts (plan.h), the
+// nodes' nesting levels, and a CRC-32 of every byte before it.
+//
+// The levels are a certificate: each node's is above its child nodes', which
+// proves the plan acyclic and bounds its nesting with one pass over the image
+// and no scratch memory, so an image can be checked while another one runs.
 #pragma once
+#include "crc.h"
 #include "planner.h"
 
 namespace instinct {
 
-constexpr uint8_t kImageVersion = 2;
+constexpr uint8_t kImageVersion = 3;
 constexpr size_t kImageHeaderBytes = 18;
+constexpr size_t kImageCrcBytes = 4;
 
 template <class Id>
 size_t imageBytes(const Counts<Id>& c) {
   size_t n = kImageHeaderBytes;
   for (uint8_t k = 0; k < kKinds; ++k) n += static_cast<size_t>(c.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
-  return n + (static_cast<size_t>(c[Kind::ActionPattern]) + c[Kind::Competence]) * sizeof(Id);
+  const size_t nodes = static_cast<size_t>(c[Kind::ActionPattern]) + c[Kind::Competence];
+  return n + 2 * nodes * sizeof(Id) + kImageCrcBytes;  // firsts, levels, CRC
+}
+
+// Writes the CRC of the first n - kImageCrcBytes bytes of an image of n
+// bytes into its last four.
+inline void sealImageBytes(uint8_t* image, size_t n) {
+  const uint32_t crc = crc32Of<RamMem>(image, n - kImageCrcBytes);
+  for (uint8_t i = 0; i < 4; ++i) image[n - kImageCrcBytes + i] = static_cast<uint8_t>(crc >> (8 * i));
 }
 
 // Writes the image of a well-formed plan. Returns the bytes written, 0 when
@@ -43,8 +58,33 @@ size_t writeImage(Planner<Id>& p, uint8_t* out, size_t size) {
     const uint8_t* from = p.view().base[k];
     for (size_t i = 0; i < n; ++i) out[at++] = from[i];
   }
-  const size_t firsts = p.view().nodes() * sizeof(Id);
-  for (size_t i = 0; i < firsts; ++i) out[at++] = p.view().first[i];
+  const auto& v = p.view();
+  const size_t firsts = v.nodes() * sizeof(Id);
+  for (size_t i = 0; i < firsts; ++i) out[at++] = v.first[i];
+  // Levels, 1 + the deepest child node's, by passes until none changes: the
+  // plan is acyclic (it checked well formed), so that takes depth + 1 passes.
+  uint8_t* const levels = out + at;
+  for (size_t i = 0; i < firsts; ++i) levels[i] = 0;
+  const Id nA = v.n(Kind::Action);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Wide<Id> j = 0; j < v.nodes(); ++j) {
+      const Kind k = v.childKindOfNode(j);
+      Id level = 1;
+      for (Id e = v.nodeFirst(j), end = v.nodeEnd(j); e < end; ++e) {
+        const Id h = v.childOf(k, e);
+        if (h < nA) continue;
+        const Id below = readId<Id, RamMem>(levels + (h - nA) * sizeof(Id));
+        if (below >= level) level = static_cast<Id>(below + 1);
+      }
+      if (readId<Id, RamMem>(levels + j * sizeof(Id)) != level) {
+        writeId<Id>(levels + j * sizeof(Id), level);
+        changed = true;
+      }
+    }
+  }
+  at += firsts + kImageCrcBytes;
+  sealImageBytes(out, at);
   return at;
 }
 
@@ -81,33 +121,40 @@ class ImagePlanner {
     return Runtime<Id>::linkedBytes(c) + Runtime<Id>::persistentBytes(c);
   }
 
+  // Checks an image (size bytes in Mem's space) as attach() does, without
+  // touching any runtime state: the CRC, the structure the engine relies on
+  // and the levels (SPEC §12 acyclicity, nesting within INSTINCT_MAX_DEPTH).
+  // Reports a BadImage, Cycle or TooDeep problem when it is refused. Returns
+  // the nesting levels (see Planner::nestingLevels), 0 when refused.
+  static Id checkImage(const uint8_t* image, size_t size, const ProblemSink& problems = ProblemSink()) {
+    View v;
+    if (!viewOf(image, size, v) || crc32Of<Mem>(image, imageBytes(v.count) - kImageCrcBytes) != storedCrc(image, v.count) ||
+        !structureOk(v)) {
+      problems(Problem{ProblemCode::BadImage, Kind::Drive, 0, 0, 0});
+      return 0;
+    }
+    return levelsOk(v, problems);
+  }
+
   // Runs `image` (size bytes in Mem's space) with runtime state in rtBuffer.
-  // Refused, with a BadImage or §12 problem reported, when the image is not
-  // a well-formed plan for this ID width; the previous image then stays.
+  // Refused, with the problem checkImage() reports, when the image is not a
+  // well-formed plan for this ID width or rtBuffer is too small; the previous
+  // image then stays, running, and rtBuffer is not written (it may be the
+  // running image's own).
   bool attach(const uint8_t* image, size_t size, uint8_t* rtBuffer, size_t rtSize,
               const ProblemSink& problems = ProblemSink()) {
-    View v;
     Counts<Id> c;
-    // rtBuffer: the linked state (aligned for Id), then counters and flags.
-    bool ok = imageCounts(image, size, c) && runtimeBytes(c) <= rtSize;
-    Runtime<Id> rt;
-    if (ok) {
-      const uint8_t* at = image + kImageHeaderBytes;
-      for (uint8_t k = 0; k < kKinds; ++k) {
-        v.base[k] = at;
-        at += static_cast<size_t>(c.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
-      }
-      v.first = at;
-      v.count = c;
-      rt.carveLinked(c, rtBuffer);
-      rt.carvePersistent(c, rtBuffer + Runtime<Id>::linkedBytes(c));
-      ok = structureOk(v);
-    }
-    if (!ok) {
+    if (!imageCounts(image, size, c) || runtimeBytes(c) > rtSize) {
       problems(Problem{ProblemCode::BadImage, Kind::Drive, 0, 0, 0});
       return false;
     }
-    if (!peelPlan(v, rt, problems)) return false;
+    if (!checkImage(image, size, problems)) return false;
+    View v;
+    viewOf(image, size, v);
+    // rtBuffer: the linked state (aligned for Id), then counters and flags.
+    Runtime<Id> rt;
+    rt.carveLinked(c, rtBuffer);
+    rt.carvePersistent(c, rtBuffer + Runtime<Id>::linkedBytes(c));
 #if INSTINCT_MONITOR
     rt.globalFlags = engine_.rt_.globalFlags;
 #endif
@@ -154,6 +201,60 @@ class ImagePlanner {
   Engine<Id, Mem> engine_;  // holds the image view and the runtime
   uint16_t planId_ = 0;
   bool attached_ = false;
+
+  // The view of an image whose header and counts are sound.
+  static bool viewOf(const uint8_t* image, size_t size, View& v) {
+    if (!imageCounts(image, size, v.count)) return false;
+    const uint8_t* at = image + kImageHeaderBytes;
+    for (uint8_t k = 0; k < kKinds; ++k) {
+      v.base[k] = at;
+      at += static_cast<size_t>(v.count.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
+    }
+    v.first = at;
+    return true;
+  }
+  static uint32_t storedCrc(const uint8_t* image, const Counts<Id>& c) {
+    const uint8_t* p = image + imageBytes(c) - kImageCrcBytes;
+    uint32_t crc = 0;
+    for (uint8_t i = 4; i--;) crc = crc << 8 | Mem::u8(p + i);
+    return crc;
+  }
+
+  // The levels after the firsts prove the plan acyclic when every node's is
+  // above each child node's: a node whose is not is on a cycle (or its
+  // image was edited) and is reported as one. Returns 1 + the deepest level
+  // below any drive, 0 after reporting a Cycle or TooDeep problem.
+  static Id levelsOk(const View& v, const ProblemSink& problems) {
+    const uint8_t* const levels = v.first + v.nodes() * sizeof(Id);
+    const Id nA = v.n(Kind::Action);
+    auto level = [&](Wide<Id> j) { return readId<Id, Mem>(levels + j * sizeof(Id)); };
+    for (Wide<Id> j = 0; j < v.nodes(); ++j) {
+      const Kind k = v.childKindOfNode(j);
+      const Id l = level(j);
+      bool rises = l != 0;
+      for (Id e = v.nodeFirst(j), end = v.nodeEnd(j); rises && e < end; ++e) {
+        const Id h = v.childOf(k, e);
+        if (h >= nA && level(h - nA) >= l) rises = false;
+      }
+      if (!rises) {
+        const bool pattern = v.nodeIsPattern(j);
+        problems(Problem{ProblemCode::Cycle, pattern ? Kind::ActionPattern : Kind::Competence, v.nodeId(j), 0, 0});
+        return 0;
+      }
+    }
+    Id deepest = 0;
+    bool tooDeep = false;
+    for (Id d = 0; d < v.n(Kind::Drive); ++d) {
+      const Id h = v.childOf(Kind::Drive, d);
+      const Id l = h >= nA ? level(h - nA) : 0;
+      if (l > INSTINCT_MAX_DEPTH) {
+        problems(Problem{ProblemCode::TooDeep, Kind::Drive, v.idOf(Kind::Drive, d), 2, l});
+        tooDeep = true;
+      }
+      if (l > deepest) deepest = l;
+    }
+    return tooDeep ? 0 : static_cast<Id>(deepest + 1);
+  }
 
   // What the engine relies on: every child handle in range, each node's
   // children one non-empty run right after the previous node's and sorted as
