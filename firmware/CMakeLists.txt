@@ -92,11 +92,12 @@ if(NOT TARGET instinct_avr_harness OR NOT TARGET bench_check)
   return()
 endif()
 
-# fw_bench(NAME PLAN IDS ENGINE MCU [EVENTS] [TWICE] [MAYNOTFIT] SCENARIOS...):
+# fw_bench(NAME PLAN IDS ENGINE MCU [EVENTS] [TWICE] [MAYNOTFIT] [TOODEEP] SCENARIOS...):
 # one test of `instinct bench ... --format json` through bench_check.
 # MAYNOTFIT: the plan may be too big for the part's RAM (the bench must then
 # say so); Plan6 with 16-bit IDs built from commands needs more than the
-# 328P's 2 KB today.
+# 328P's 2 KB today. TOODEEP: the part's build must refuse the plan as
+# nested deeper than its INSTINCT_MAX_DEPTH, saying so.
 function(fw_bench name plan ids engine mcu)
   set(flags)
   set(scenarios)
@@ -107,6 +108,8 @@ function(fw_bench name plan ids engine mcu)
       list(APPEND flags --twice)
     elseif(a STREQUAL "MAYNOTFIT")
       list(APPEND flags --allow-error "bytes of RAM")
+    elseif(a STREQUAL "TOODEEP")
+      list(APPEND flags --expect-error "it nests 12 competence/pattern levels, more than this build's 8")
     else()
       list(APPEND scenarios --scenario ${a})
     endif()
@@ -158,6 +161,20 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
     string(REGEX REPLACE "\\.inst$" ".scenario" scn ${plan})
     fw_bench(${tname}_${mcu}_core_events ${plan} 8 core ${mcu} EVENTS ${scn})
     fw_bench(${tname}_${mcu}_image ${plan} 8 image ${mcu} ${scn})
+  endforeach()
+endforeach()
+
+# A plan nested 12 deep: its path does not fit the stack the 328P build
+# keeps for it (8), so that build refuses it when it is checked (both
+# stores, a clear reason); the 2560 build (16) runs it.
+foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+  set(deep)
+  if(mcu STREQUAL "atmega328p")
+    set(deep TOODEEP)
+  endif()
+  foreach(engine core image)
+    fw_bench(deep12_${mcu}_${engine} ${CMAKE_CURRENT_SOURCE_DIR}/plans/deep12.inst 8 ${engine} ${mcu} ${deep}
+             ${fw_scn}/deep12.scn)
   endforeach()
 endforeach()
 

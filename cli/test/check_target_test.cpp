@@ -167,6 +167,43 @@ TEST(CheckTarget, NoMeasuredCycleOrStackExceedsTheBoundsOnAnyBundledPlan) {
   EXPECT_GE(plansMeasured, 8u);  // plans/ alone has eight
 }
 
+// Competences nested 8 deep (the most the 328P build takes), their CEs
+// releasing with a sense read (GT) or without (TR), in worlds where the
+// action at the bottom stays in progress and then succeeds, fails or errs:
+// every level resumes and then climbs. A bound fitted on GT nests over a
+// success alone was 2% short of such a plan (22 cycles a level).
+TEST(CheckTarget, DeepNestsOfEveryReleaserAndOutcomeStayWithinTheBound) {
+  if (!haveFirmware()) GTEST_SKIP() << "no bench firmware in " << firmwareDir() << " (built without avr-gcc)";
+  const fs::path tmp = fs::temp_directory_path() / ("instinct_check_deep_" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  const std::string exe = shellQuote(INSTINCT_EXE);
+  const fs::path scn = tmp / "outcomes.scn";
+  std::ofstream(scn) << "action 1 P\ncycle 2\naction 1 S\ncycle 1\naction 1 P\ncycle 2\naction 1 F\ncycle 1\n"
+                        "action 1 P\ncycle 2\naction 1 E\ncycle 1\naction 1 S\ncycle 2\n";
+  for (const char* cmp : {"2 -1000", "4 0"}) {  // GT -1000 (reads sense 3, which is 0), TR
+    std::ostringstream plan;
+    plan << "R I 0 0 8 8 1 1\nA D 1 100 10 0 0 4 0 0 0 0 0 0\nA A 200 1 0\n";
+    for (int i = 0; i < 8; ++i) plan << "A C " << 100 + i << " 0\n";
+    for (int i = 0; i < 8; ++i) plan << "A E " << 120 + i << " " << 100 + i << " " << (i < 7 ? 101 + i : 200) << " 1 0 3 " << cmp << " 0 0\n";
+    const fs::path f = tmp / (std::string("deep8-") + (cmp[0] == '2' ? "gt" : "tr") + ".inst");
+    std::ofstream(f) << plan.str();
+    for (const char* target : kTargets) {
+      SCOPED_TRACE(f.filename().string() + " on " + target);
+      const std::string common =
+          std::string(" --target ") + target + " --firmware " + shellQuote(firmwareDir()) + " --format json";
+      const nlohmann::json check = runJson(exe + " check " + shellQuote(f.string()) + common);
+      ASSERT_TRUE(check.is_object() && check["target"].is_object());
+      ASSERT_TRUE(check["target"]["error"].is_null()) << check["target"]["error"];
+      const nlohmann::json bench = runJson(exe + " bench " + shellQuote(f.string()) + " --scenario " +
+                                           shellQuote(scn.string()) + common);
+      ASSERT_TRUE(bench.is_object());
+      ASSERT_EQ(bench["_status"], 0) << bench["_stderr"];
+      EXPECT_LE(bench["net_cycles"]["max"].get<uint64_t>(), check["target"]["cycles"].get<uint64_t>());
+    }
+  }
+  fs::remove_all(tmp);
+}
+
 TEST(CheckTarget, ABrokenStackFileIsRefusedNotGuessed) {
   if (!haveFirmware()) GTEST_SKIP() << "no bench firmware in " << firmwareDir() << " (built without avr-gcc)";
   // A firmware folder whose ELF has no .su beside it: the stack bound is

@@ -99,6 +99,13 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
                            COMMAND ${CMAKE_SIZE} --format=avr --mcu=${mcu} $<TARGET_FILE:${elf}>
                            VERBATIM)
         list(APPEND all_outputs $<TARGET_FILE:${elf}>)
+        # One link at a time: -save-temps names some of LTO's files after the
+        # libraries, not the ELF, so two links side by side (make -j) trip
+        # over each other's (an lto1 "unexpected file name" crash).
+        if(fw_elfs)
+          list(GET fw_elfs -1 previous)
+          add_dependencies(${elf} ${previous})
+        endif()
         list(APPEND fw_elfs ${elf})
       endforeach()
     endforeach()

@@ -51,6 +51,11 @@ using Id = uint8_t;
 extern "C" __attribute__((used, externally_visible)) const uint8_t fwImageArea[FW_IMAGE_AREA] PROGMEM = {0};
 #endif
 
+// Reports SPEC §12 problems as `!p` lines (defined with the replies below).
+// The baseline keeps it too, so the core's flash figure does not count it.
+void reportProblem(void*, const instinct::Problem& p);
+instinct::ProblemSink problemSink();
+
 #if FW_BASELINE
 // Stand-in for the core: calls each callback through a pointer it cannot
 // see through, so that the gates, the world and the trace output all stay
@@ -63,6 +68,8 @@ struct Stub {
     int16_t (*volatile sense)(void*, uint16_t) = env.readSense;
     instinct::Status (*volatile action)(void*, uint16_t, int16_t, bool) = env.executeAction;
     const instinct::Monitor* volatile m = monitor;
+    void (*volatile report)(void*, const instinct::Problem&) = problemSink().onProblem;
+    if (!m) report(nullptr, instinct::Problem());
     const int16_t v = sense(env.context, 0);
     if (m) m->onEvent(m->context, instinct::MonitorEvent());
     return action(env.context, 0, v, false);
@@ -76,6 +83,7 @@ Planner planner{instinct::Env()};
 instinct::PlannerConfig<Id> plannerConfig() {
   instinct::PlannerConfig<Id> c;
   c.reserve = fw::reservePlanMemory;
+  c.problems = problemSink();
   return c;
 }
 instinct::Planner<Id> planner(plannerConfig());
@@ -123,7 +131,7 @@ __attribute__((noinline)) bool attachOnce(size_t bytes, size_t& need) {
 #else
   need = Planner::runtimeBytesFor(fwImageArea, bytes);
   uint8_t* const rt = need ? fw::planMemory(need) : nullptr;
-  return rt && planner.attach(fwImageArea, bytes, rt, need);
+  return rt && planner.attach(fwImageArea, bytes, rt, need, problemSink());
 #endif
 }
 #endif
@@ -184,7 +192,24 @@ void hello() {
   replyNumber(INSTINCT_MONITOR);
   replyNumber(INSTINCT_COUNTERS);
   replyNumber(FW_BASELINE);
+  replyNumber(INSTINCT_MAX_DEPTH);
   fw::newline();
+}
+
+// Each SPEC §12 problem of a refused plan or image, for the host to explain.
+void reportProblem(void*, const instinct::Problem& p) {
+  reply('p');
+  replyNumber(static_cast<uint8_t>(p.code));
+  replyNumber(static_cast<uint8_t>(p.kind));
+  replyNumber(p.id);
+  replyNumber(p.field);
+  replyNumber(p.ref);
+  fw::newline();
+}
+instinct::ProblemSink problemSink() {
+  instinct::ProblemSink s;
+  s.onProblem = reportProblem;
+  return s;
 }
 
 void startScenario(bool events) {

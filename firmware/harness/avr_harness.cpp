@@ -22,6 +22,7 @@
 #include <sim_irq.h>
 
 #include "../avr/fw/protocol.h"
+#include "instinct/access.h"
 
 namespace instinct::avrbench {
 
@@ -178,6 +179,31 @@ const char* refusalName(int r) {
   return r >= 0 && r < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[r] : "refused";
 }
 
+// A SPEC §12 problem the firmware reported (`!p`), in words.
+std::string problemText(int code, int kind, uint32_t id, uint32_t field, uint32_t ref, int maxDepth) {
+  static const char* const kKinds[] = {"Action", "ActionPattern", "Competence", "CompetenceElement",
+                                       "ActionPatternElement", "Drive"};
+  static const char* const kCodes[] = {"no drive", "missing child", "wrong child kind", "missing parent",
+                                       "wrong parent kind", "empty competence", "empty pattern", "cycle",
+                                       "bad image", "too deep"};
+  std::ostringstream m;
+  const bool known = code >= 0 && code < static_cast<int>(sizeof kCodes / sizeof kCodes[0]);
+  m << (known ? kCodes[code] : "problem " + std::to_string(code));
+  if (kind >= 0 && kind < 6 && id) m << ", " << kKinds[kind] << " " << id;
+  if (field) m << " field " << field;
+  if (code == static_cast<int>(instinct::ProblemCode::TooDeep))
+    m << ": it nests " << ref << " competence/pattern levels, more than this build's " << maxDepth
+      << " (INSTINCT_MAX_DEPTH, set by the part's RAM: the path is on the stack)";
+  else if (ref)
+    m << " (" << ref << ")";
+  return m.str();
+}
+std::string problemList(const std::vector<std::string>& problems) {
+  std::string s;
+  for (const std::string& p : problems) s += (s.empty() ? ": " : "; ") + p;
+  return s;
+}
+
 // Session::profile: charges each instruction run inside a phase and outside
 // the callbacks to the function its address is in (Profile). Driven by the
 // run loop after every instruction (avr_run runs one) and by the marks.
@@ -315,7 +341,7 @@ void Probe::reply(const std::string& l) {
   if (what == "fw") {
     std::string engine;
     int baseline = 0;
-    in >> engine >> run->idBits >> run->monitor >> run->counters >> baseline;
+    in >> engine >> run->idBits >> run->monitor >> run->counters >> baseline >> run->maxDepth;
     if (baseline) fail(session->elf + " is a baseline build (no core): it cannot run a plan");
     if (run->idBits != session->idBits)
       fail(session->elf + " is built for " + std::to_string(run->idBits) + "-bit IDs, not " +
@@ -336,10 +362,15 @@ void Probe::reply(const std::string& l) {
       m << ": the plan needs " << asked << " bytes of RAM, " << freeBytes << " are free (" << run->ramBytes
         << " in all)";
     fail(m.str());
+  } else if (what == "p") {
+    int code = 0, kind = 0;
+    uint32_t id = 0, field = 0, ref = 0;
+    in >> code >> kind >> id >> field >> ref;
+    run->problems.push_back(problemText(code, kind, id, field, ref, run->maxDepth));
   } else if (what == "k") {
     int ok = 0;
     in >> ok;
-    if (!ok) fail("the plan is not well formed on the AVR");
+    if (!ok) fail("the plan is not well formed on the AVR" + problemList(run->problems));
   } else if (what == "g") {
     int ok = 0;
     uint32_t need = 0, freeBytes = 0;
@@ -349,6 +380,7 @@ void Probe::reply(const std::string& l) {
       std::ostringstream m;
       m << "the AVR refused the plan image";
       if (need > freeBytes) m << ": its runtime state needs " << need << " bytes of RAM, " << freeBytes << " are free";
+      m << problemList(run->problems);
       fail(m.str());
     }
   } else if (what == "o") {

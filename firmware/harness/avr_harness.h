@@ -95,6 +95,8 @@ struct Run {
   std::string error;  // empty when the run went through
   // From the firmware's first line: ID width, monitor and counters compiled in.
   int idBits = 0, monitor = 0, counters = 0;
+  int maxDepth = 0;                   // the build's INSTINCT_MAX_DEPTH
+  std::vector<std::string> problems;  // SPEC §12 problems the firmware reported, in words
   std::string trace;  // trace lines, each with its '\n'
   // Per plan cycle: cycles of the call, of it outside the callbacks, and the
   // stack below the caller's SP outside callbacks and with them.

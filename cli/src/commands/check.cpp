@@ -323,6 +323,19 @@ int check(const CheckOptions& o, const ExploreCliOptions& x) {
       std::cerr << "instinct check: --target " << o.target << ": " << target->error
                 << "; build the firmware (avr-gcc) or pass --firmware DIR\n";
       status = 2;
+    } else if (target->maxDepth && bounds.nesting > static_cast<size_t>(target->maxDepth)) {
+      // The part's firmware keeps a path of maxDepth on its stack and
+      // refuses the plan when it checks it: an error for this target.
+      host::Finding f;
+      f.rule = "E119";
+      f.file = o.plan;
+      f.severity = host::Severity::Error;
+      f.message = "on " + o.target + " the plan nests " + std::to_string(bounds.nesting) +
+                  " competence/pattern levels, more than its firmware's " + std::to_string(target->maxDepth) +
+                  " (INSTINCT_MAX_DEPTH, set by the part's RAM: the path is on the stack), so the firmware refuses it";
+      f.fix = "flatten the deepest path, or run the plan on a part with more RAM";
+      fs.push_back(f);
+      status = 2;
     } else if (!worlds.empty()) {
       measureTarget(*target, rq.planText, o.ids, worlds);
       if (!target->measureError.empty())

@@ -203,6 +203,26 @@ std::vector<CalCase> calibrationCases() {
       }
     }
   }
+  // The same entry with the failing CEs' releasers of the other kinds that
+  // read a sense (EQ, NE, LT), whose paths differ from GT's.
+  const std::pair<Cmp, const char*> failWays[] = {
+      {EQ, "competence/and-entry-eq"}, {NE, "competence/and-entry-ne"}, {LT, "competence/and-entry-lt"}};
+  for (const auto& way : failWays)
+    for (size_t m = 1; m <= 6; ++m) {
+      CalPlan p;
+      const uint32_t win = p.action(kWinAction);
+      const uint32_t comp = p.competence(false);
+      for (size_t i = 1; i <= m; ++i) {
+        const uint32_t prio = static_cast<uint32_t>(m + 1 - i);
+        // Fail on the world's senses (0): EQ 100, NE 0, LT -100.
+        if (i < m)
+          p.ce(comp, win, prio, 1, way.first, way.first == EQ ? 100 : way.first == NE ? 0 : -100);
+        else
+          p.ce(comp, win, prio, 0, TR);
+      }
+      p.drive(comp, 5);
+      addCase(cases, way.second, m, p, "cycle 5\n", 1, 5, work(0, 1, m));
+    }
   // An OR competence's resume over one priority group whose releasers all
   // fail: each failing CE scans for the next.
   for (size_t m = 1; m <= 8; ++m) {
@@ -214,30 +234,52 @@ std::vector<CalCase> calibrationCases() {
     addCase(cases, "competence/or-resume", m, p, "action 2 P\nsense 1 200\ncycle 2\nsense 1 0\ncycle 1\n", 2, 3,
             work(0, 1, m, m * m));
   }
-  // Nests: competences in competences, patterns in patterns.
-  for (size_t d = 1; d <= 6; ++d) {
-    CalPlan p;
-    uint32_t child = p.action(kWinAction);
-    for (size_t k = 0; k < d; ++k) {
-      const uint32_t comp = p.competence(false);
-      p.ce(comp, child, 1, 1, GT, -1000);  // reads a sense, always released
-      child = comp;
+  // Nests: competences in competences, patterns in patterns. Their CEs
+  // release by a sense read (GT) or without one (TR), and the action at the
+  // bottom succeeds, stays in progress (the next cycles resume every level:
+  // Drive Execution Optimisation) or fails (the failure climbs every level):
+  // each way is a path of its own through the core, and a plan of TR CEs
+  // over an action in progress measured 22 cycles a level above a bound
+  // fitted on GT CEs over a success alone. Deep enough for any nest the
+  // 328P build takes (INSTINCT_MAX_DEPTH 8 there).
+  const std::pair<Cmp, const char*> nestReleasers[] = {{GT, "gt"}, {TR, "tr"}};
+  // The action's results, cycle by cycle (cycles 1-3 are measured): each
+  // level's costliest paths are a resume and the success, failure or error
+  // that follows one.
+  const std::pair<const char*, const char*> nestOutcomes[] = {
+      {"cycle 4\n", "success"},
+      {"action 1 P\ncycle 2\naction 1 S\ncycle 2\n", "in-progress-success"},
+      {"action 1 P\ncycle 2\naction 1 F\ncycle 2\n", "in-progress-fail"},
+      {"action 1 P\ncycle 2\naction 1 E\ncycle 2\n", "in-progress-error"},
+      {"action 1 F\ncycle 4\n", "fail"}};
+  static_assert(kWinAction == 1, "the outcomes' scenarios name action 1");
+  for (const auto& rel : nestReleasers)
+    for (const auto& out : nestOutcomes)
+      for (size_t d = 1; d <= 8; ++d) {
+        CalPlan p;
+        uint32_t child = p.action(kWinAction);
+        for (size_t k = 0; k < d; ++k) {
+          const uint32_t comp = p.competence(false);
+          p.ce(comp, child, 1, 1, rel.first, -1000);  // always released: the world's senses read 0
+          child = comp;
+        }
+        p.drive(child, 5);
+        addCase(cases, std::string("nest/competence-") + rel.second + "-" + out.second, d, p, out.first, 1, 4,
+                work(0, d, d));
+      }
+  for (const auto& out : nestOutcomes)
+    for (size_t d = 1; d <= 8; ++d) {
+      CalPlan p;
+      uint32_t child = p.action(kWinAction);
+      for (size_t k = 0; k < d; ++k) {
+        const uint32_t ap = p.pattern();
+        p.ape(ap, child, 1);
+        p.ape(ap, child, 2);
+        child = ap;
+      }
+      p.drive(child, 5);
+      addCase(cases, std::string("nest/pattern-") + out.second, d, p, out.first, 1, 4, work(0, 0, 0, 0, d));
     }
-    p.drive(child, 5);
-    addCase(cases, "nest/competence", d, p, "cycle 4\n", 1, 4, work(0, d, d));
-  }
-  for (size_t d = 1; d <= 6; ++d) {
-    CalPlan p;
-    uint32_t child = p.action(kWinAction);
-    for (size_t k = 0; k < d; ++k) {
-      const uint32_t ap = p.pattern();
-      p.ape(ap, child, 1);
-      p.ape(ap, child, 2);
-      child = ap;
-    }
-    p.drive(child, 5);
-    addCase(cases, "nest/pattern", d, p, "cycle 8\n", 1, 8, work(0, 0, 0, 0, d));
-  }
   // Paths that cost no more per step but may cost more once: retries, an
   // action pattern's ERROR (an element of order MAX), a drive interrupted
   // by another, a failing action under an OR competence.
@@ -393,6 +435,7 @@ TargetBounds targetBounds(const host::PlanDesc& plan, const std::string& target,
       t.error = "calibration " + c.series + " " + std::to_string(c.size) + ": " + r.error;
       return t;
     }
+    t.maxDepth = r.maxDepth;
     for (const auto& m : c.measure) {
       if (m.first >= r.net.size()) {
         t.error = "calibration " + c.series + ": cycle " + std::to_string(m.first) + " not run";

@@ -32,6 +32,7 @@ struct TargetBounds {
   std::string error;    // empty when both bounds are known
   std::string firmware; // the ELF measured
   host::StackBound stack;
+  int maxDepth = 0;     // the firmware's INSTINCT_MAX_DEPTH: it refuses a plan nested deeper
   bool costsKnown = false;
   host::StepCosts costs;
   std::vector<CalibrationPoint> calibration;

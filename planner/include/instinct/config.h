@@ -23,9 +23,17 @@
 // walks a drive's subtree without recursion and keeps that path in a local
 // array of this many IDs, so a plan cycle's stack does not grow with the
 // plan; a plan nested deeper is refused when it is checked (TooDeep).
+// On AVR it follows the part's RAM: the path is on the stack, INSTINCT_MAX_DEPTH
+// IDs of it, so a part with 2 KB (ATmega328P) keeps 8 and refuses a plan
+// nested deeper instead of letting its stack run into the plan.
 #ifndef INSTINCT_MAX_DEPTH
 #if defined(__AVR__)
+#include <avr/io.h>
+#if RAMEND >= 0x1000
 #define INSTINCT_MAX_DEPTH 16
+#else
+#define INSTINCT_MAX_DEPTH 8
+#endif
 #else
 #define INSTINCT_MAX_DEPTH 1024
 #endif
