@@ -1,6 +1,7 @@
 // Writes the seeds of the image fuzz harness (planner/fuzz/image_fuzz.cpp):
 // the binary image of every plan under the folders given, with 8- and 16-bit
-// IDs, the 16-bit ones behind mode byte 0x01 as the harness reads them.
+// IDs, the 16-bit ones behind mode byte 0x01 as the harness reads them, and
+// each again behind the mode bit that has the harness reseal its CRC.
 //
 //   image_seeds OUT_DIR PLAN_FOLDER...
 #include <filesystem>
@@ -14,7 +15,7 @@ namespace fs = std::filesystem;
 using namespace instinct;
 
 template <class Id>
-bool write(const fs::path& plan, const fs::path& out, const char* suffix) {
+bool write(const fs::path& plan, const fs::path& out, const char* suffix, uint8_t mode) {
   host::HostPlanner<Id> p;
   host::Diagnostics d;
   if (!p.loadFile(plan.string(), true, d)) return false;
@@ -22,7 +23,7 @@ bool write(const fs::path& plan, const fs::path& out, const char* suffix) {
   image.resize(writeImage(p.core(), image.data(), image.size()));
   if (image.empty()) return false;
   std::ofstream f(out / (plan.stem().string() + suffix), std::ios::binary);
-  if (sizeof(Id) == 2) f.put(1);
+  if (mode) f.put(static_cast<char>(mode));
   f.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
   return static_cast<bool>(f);
 }
@@ -43,8 +44,10 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::recursive_directory_iterator(argv[i])) {
       const fs::path& p = e.path();
       if (!e.is_regular_file() || (p.extension() != ".inst" && p.extension() != ".dia")) continue;
-      written += write<uint8_t>(p, out, "-id8.img");
-      written += write<uint16_t>(p, out, "-id16.img");
+      written += write<uint8_t>(p, out, "-id8.img", 0);
+      written += write<uint16_t>(p, out, "-id16.img", 1);
+      written += write<uint8_t>(p, out, "-id8-resealed.img", 2);
+      written += write<uint16_t>(p, out, "-id16-resealed.img", 3);
     }
   }
   std::cout << "image_seeds: " << written << " images in " << out.string() << "\n";

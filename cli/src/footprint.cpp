@@ -26,6 +26,8 @@ Footprint footprintFor(const size_t (&n)[6]) {
   f.counters = total * sizeof(ElementCounters);
   f.monitorFlags = (total * 6 + 7) / 8;
   f.imageHeader = kImageHeaderBytes;
+  f.imageCrc = kImageCrcBytes;
+  f.image = imageBytes(c);
   return f;
 }
 

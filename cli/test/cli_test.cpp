@@ -401,7 +401,10 @@ TEST_F(Cli, InfoAsJsonGivesTotalsAndBytesPerElementKind) {
     const double perElement = d["ram_plan"]["with_counters"].get<double>() + 2 * a["ram_plan"]["with_counters"].get<double>();
     EXPECT_GE(t["ram_plan"]["with_counters"].get<double>(), perElement) << w;
     EXPECT_LT(t["ram_plan"]["with_counters"].get<double>(), perElement + 3) << w;
-    EXPECT_EQ(t["image"]["flash"].get<double>(), t["records"].get<double>() + t["image_header"].get<double>()) << w;
+    // No patterns or competences: no firsts or levels between records and CRC.
+    EXPECT_EQ(t["image"]["flash"].get<double>(),
+              t["records"].get<double>() + t["image_header"].get<double>() + t["image_crc"].get<double>())
+        << w;
     EXPECT_LT(t["image"]["ram_without_counters"].get<double>(), t["ram_plan"]["without_counters"].get<double>()) << w;
   }
 }

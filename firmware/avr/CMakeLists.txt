@@ -112,6 +112,18 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
   endforeach()
 endforeach()
 
+# The plan store firmware (store.cpp): the two-slot store on the real
+# EEPROM, for the harness's power-cut test.
+foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+  set(elf store-id8-${mcu})
+  add_executable(${elf} store.cpp serial.cpp)
+  fw_common(${elf} ${mcu})
+  list(GET fw_elfs -1 previous)
+  add_dependencies(${elf} ${previous})  # one link at a time (see above)
+  list(APPEND all_outputs $<TARGET_FILE:${elf}>)
+  list(APPEND fw_elfs ${elf})
+endforeach()
+
 # avr-size of everything, once all of it is built.
 add_custom_target(sizes ALL
                   COMMAND ${CMAKE_COMMAND} -E echo "avr-size of the core alone (archives) and of each firmware:"

@@ -394,7 +394,10 @@ void Probe::reply(const std::string& l) {
   } else {
     std::string why;
     std::getline(in >> std::ws, why);
-    fail("the firmware says: " + why);
+    if (what == "x" && why == "line too long" && session->longLines)
+      ++run->linesTooLong;  // sent on purpose: the test looks at what follows
+    else
+      fail("the firmware says: " + why);
   }
 }
 
@@ -579,7 +582,7 @@ Run run(const Session& s) {
   p.run = &r;
   p.session = &s;
   for (const std::string& l : s.planLines)
-    if (l.size() > fwproto::kLineMax) {
+    if (l.size() > fwproto::kLineMax && !s.longLines) {
       r.error = "a plan line of " + std::to_string(l.size()) + " characters is longer than the firmware takes (" +
                 std::to_string(fwproto::kLineMax) + "): " + l;
       return r;

@@ -56,6 +56,7 @@ struct Session {
   std::vector<uint16_t> senseIds, actionIds;
   // Core builds: the plan's command lines; image builds: the image.
   std::vector<std::string> planLines;
+  bool longLines = false;  // send plan lines longer than fwproto::kLineMax too (to test the firmware's refusal)
   std::vector<uint8_t> image;
   bool imageBuild = false;
   int idBits = 8;  // the firmware must have been built for this width
@@ -97,6 +98,7 @@ struct Run {
   int idBits = 0, monitor = 0, counters = 0;
   int maxDepth = 0;                   // the build's INSTINCT_MAX_DEPTH
   std::vector<std::string> problems;  // SPEC §12 problems the firmware reported, in words
+  uint32_t linesTooLong = 0;          // refused as too long (Session::longLines)
   std::string trace;  // trace lines, each with its '\n'
   // Per plan cycle: cycles of the call, of it outside the callbacks, and the
   // stack below the caller's SP outside callbacks and with them.
@@ -116,5 +118,18 @@ struct Run {
   std::vector<ElfFunction> functions;  // what the profiles' indices name
 };
 Run run(const Session& s);
+
+// The plan store firmware (store-id8-<mcu>.elf) started on an EEPROM of the
+// given bytes (the part's whole EEPROM) and fed `input` over USART0, until
+// it stops: at `!e`, or at the power cut an `!u` asked for. Its lines, and
+// the EEPROM as it left it.
+struct StoreRun {
+  std::string error;
+  std::vector<std::string> lines;
+  std::vector<uint8_t> eeprom;
+  uint64_t cycles = 0;
+};
+StoreRun runStore(const std::string& mcu, const std::string& elf, const std::vector<uint8_t>& eeprom,
+                  const std::string& input, uint64_t maxCycles = 2000000000ull);
 
 }  // namespace instinct::avrbench

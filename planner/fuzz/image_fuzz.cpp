@@ -1,7 +1,8 @@
 // Fuzzes the binary plan image loader (image.h, ImagePlanner::attach).
 //
 // Input: the image, after an optional mode byte (fuzz_support.h; bit 0:
-// 16-bit IDs). A planner runs a
+// 16-bit IDs; bit 1: reseal its CRC first, so that mutations get past the
+// CRC to the structure and level checks). A planner runs a
 // known image first. Invariants: a refused image leaves that plan running
 // exactly as a twin that was never offered the image; an accepted image runs
 // (under ASan and UBSan) reading only its own bytes and writing only its
@@ -52,10 +53,12 @@ struct Running {
 };
 
 template <class Id>
-void offer(const uint8_t* data, size_t size) {
+void offer(const uint8_t* data, size_t size, bool reseal) {
   Running<Id> run, twin;
   std::unique_ptr<uint8_t[]> image(new uint8_t[size ? size : 1]);
-  std::memcpy(image.get(), data, size);
+  if (size) std::memcpy(image.get(), data, size);
+  Counts<Id> c;
+  if (reseal && ImagePlanner<Id, RamMem>::imageCounts(image.get(), size, c)) sealImageBytes(image.get(), imageBytes(c));
   const size_t rtBytes = ImagePlanner<Id, RamMem>::runtimeBytesFor(image.get(), size);
   if (rtBytes > (1u << 20)) return;  // counts of a huge plan: nothing to learn from allocating it
   std::unique_ptr<uint8_t[]> rt(new uint8_t[rtBytes ? rtBytes : 1]);
@@ -74,8 +77,8 @@ void offer(const uint8_t* data, size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const fuzz::Input in = fuzz::withMode(data, size, 0);
   if (in.mode & 1)
-    offer<uint16_t>(in.data, in.size);
+    offer<uint16_t>(in.data, in.size, in.mode & 2);
   else
-    offer<uint8_t>(in.data, in.size);
+    offer<uint8_t>(in.data, in.size, in.mode & 2);
   return 0;
 }

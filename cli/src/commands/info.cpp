@@ -61,6 +61,7 @@ int infoJson(const InfoOptions& o, const host::PlanDesc& plan, uint16_t highestI
     const std::string w = "ids" + std::to_string(bits);
     j["layouts"][w] = layoutJson(host::footprint(plan, bits), 1);
     j["layouts"][w]["image_header"] = host::footprint(plan, bits).imageHeader;
+    j["layouts"][w]["image_crc"] = host::footprint(plan, bits).imageCrc;
   }
   constexpr size_t kMany = 200;
   for (int bits : {8, 16})

@@ -16,12 +16,14 @@ struct Footprint {
   size_t counters = 0;      // executions/successes, 4 bytes per element
   size_t monitorFlags = 0;  // six bits per element
   size_t imageHeader = 0;   // binary image header
+  size_t imageCrc = 0;      // its CRC-32 trailer
+  size_t image = 0;         // the whole image: header, records, firsts, levels, CRC (instinct::imageBytes)
   // Plan built in RAM by the text commands: everything in RAM.
   size_t ramLayout(bool withCounters) const {
     return records + ramUnion + (withCounters ? counters + monitorFlags : 0);
   }
   // Plan as an image in flash or EEPROM: only the runtime state in RAM.
-  size_t imageBytes() const { return imageHeader + records + firsts; }
+  size_t imageBytes() const { return image; }
   size_t imageRam(bool withCounters) const { return runtime + (withCounters ? counters + monitorFlags : 0); }
 };
 
