@@ -22,6 +22,7 @@
 #include <sim_irq.h>
 
 #include "../avr/fw/protocol.h"
+#include "sim_part.h"
 #include "instinct/access.h"
 
 namespace instinct::avrbench {
@@ -576,6 +577,42 @@ int drive(avr_t* avr, Probe& p, const Session& s, Run& r, avr_irq_t* in) {
 
 }  // namespace
 
+avr_t* makePart(const std::string& mcu, const std::string& elf, uint32_t frequency, std::string& error) {
+  elf_firmware_t fw;
+  std::memset(&fw, 0, sizeof fw);
+  if (elf_read_firmware(elf.c_str(), &fw) != 0) {
+    error = "cannot read " + elf;
+    return nullptr;
+  }
+  avr_t* avr = avr_make_mcu_by_name(mcu.c_str());
+  if (!avr) {
+    std::free(fw.flash);
+    std::free(fw.eeprom);
+    error = "simavr does not know the part '" + mcu + "'";
+    return nullptr;
+  }
+  avr_init(avr);
+  avr->log = LOG_ERROR;
+  avr->frequency = frequency;
+  avr_load_firmware(avr, &fw);
+  avr->frequency = frequency;  // the ELF's own (its .mmcu section) would win otherwise
+  std::free(fw.flash);  // avr_load_firmware copied them
+  std::free(fw.eeprom);
+  return avr;
+}
+
+bool quietUsart(avr_t* avr, Usart& u) {
+  // No console echo of the UART, and no usleep() when the firmware polls it.
+  uint32_t flags = 0;
+  avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+  flags &= ~static_cast<uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+  avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+  u.out = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+  u.in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+  u.xon = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON);
+  return u.out && u.in && u.xon;
+}
+
 Run run(const Session& s) {
   Run r;
   Probe p;
@@ -590,28 +627,10 @@ Run run(const Session& s) {
   p.input = sessionText(s);
 
   avr_global_logger_set(quietLogger);
-  elf_firmware_t fw;
-  std::memset(&fw, 0, sizeof fw);
-  if (elf_read_firmware(s.elf.c_str(), &fw) != 0) {
-    r.error = "cannot read " + s.elf;
-    return r;
-  }
-  avr_t* avr = avr_make_mcu_by_name(s.mcu.c_str());
-  if (!avr) {
-    std::free(fw.flash);
-    std::free(fw.eeprom);
-    r.error = "simavr does not know the part '" + s.mcu + "'";
-    return r;
-  }
+  avr_t* avr = makePart(s.mcu, s.elf, s.frequency, r.error);
+  if (!avr) return r;
   p.avr = avr;
-  avr_init(avr);
   r.ramBytes = static_cast<uint32_t>(avr->ramend - avr->ioend);
-  avr->log = LOG_ERROR;
-  avr->frequency = s.frequency;
-  avr_load_firmware(avr, &fw);
-  avr->frequency = s.frequency;
-  std::free(fw.flash);  // avr_load_firmware copied them
-  std::free(fw.eeprom);
 
   if (s.imageBuild) {
     const ElfInfo info = readElf(s.elf);
@@ -630,21 +649,15 @@ Run run(const Session& s) {
     }
   }
 
-  // No console echo of the UART, and no usleep() when the firmware polls it.
-  uint32_t flags = 0;
-  avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
-  flags &= ~static_cast<uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
-  avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-  avr_irq_t* out = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
-  avr_irq_t* in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
-  avr_irq_t* xon = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON);
-  if (!out || !in || !xon) {
+  Usart u;
+  if (!quietUsart(avr, u)) {
     avr_terminate(avr);
     r.error = "no USART0 on " + s.mcu;
     return r;
   }
-  avr_irq_register_notify(out, onUartByte, &p);
-  avr_irq_register_notify(xon, onXon, &p);
+  avr_irq_t* const in = u.in;
+  avr_irq_register_notify(u.out, onUartByte, &p);
+  avr_irq_register_notify(u.xon, onXon, &p);
   avr_register_io_write(avr, fwproto::kSPL, onSPWrite, &p);
   avr_register_io_write(avr, fwproto::kSPH, onSPWrite, &p);
   avr_register_io_write(avr, fwproto::kGpior1, onCallMark, &p);

@@ -11,6 +11,7 @@
 #include <sim_irq.h>
 
 #include "avr_harness.h"
+#include "sim_part.h"
 
 namespace instinct::avrbench {
 
@@ -43,26 +44,8 @@ StoreRun runStore(const std::string& mcu, const std::string& elf, const std::vec
                   const std::string& input, uint64_t maxCycles) {
   StoreRun r;
   avr_global_logger_set(quiet);
-  elf_firmware_t fw;
-  std::memset(&fw, 0, sizeof fw);
-  if (elf_read_firmware(elf.c_str(), &fw) != 0) {
-    r.error = "cannot read " + elf;
-    return r;
-  }
-  avr_t* avr = avr_make_mcu_by_name(mcu.c_str());
-  if (!avr) {
-    std::free(fw.flash);
-    std::free(fw.eeprom);
-    r.error = "simavr does not know the part '" + mcu + "'";
-    return r;
-  }
-  avr_init(avr);
-  avr->log = LOG_ERROR;
-  avr->frequency = 16000000;
-  avr_load_firmware(avr, &fw);
-  avr->frequency = 16000000;
-  std::free(fw.flash);
-  std::free(fw.eeprom);
+  avr_t* avr = makePart(mcu, elf, 16000000, r.error);
+  if (!avr) return r;
   const uint32_t eepromBytes = avr->e2end + 1;
   if (eeprom.size() != eepromBytes) {
     avr_terminate(avr);
@@ -73,17 +56,17 @@ StoreRun runStore(const std::string& mcu, const std::string& elf, const std::vec
   avr_eeprom_desc_t set{ee.data(), 0, eepromBytes};
   avr_ioctl(avr, AVR_IOCTL_EEPROM_SET, &set);  // (its result: see below)
 
-  uint32_t flags = 0;
-  avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
-  flags &= ~static_cast<uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
-  avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-  avr_irq_t* out = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
-  avr_irq_t* in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
-  avr_irq_t* xon = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON);
+  Usart u;
+  if (!quietUsart(avr, u)) {
+    avr_terminate(avr);
+    r.error = "no USART0 on " + mcu;
+    return r;
+  }
+  avr_irq_t* const in = u.in;
   StoreProbe p;
   p.run = &r;
-  avr_irq_register_notify(out, onStoreByte, &p);
-  avr_irq_register_notify(xon, onStoreXon, &p);
+  avr_irq_register_notify(u.out, onStoreByte, &p);
+  avr_irq_register_notify(u.xon, onStoreXon, &p);
   size_t sent = 0;
   int state = cpu_Running;
   while (state != cpu_Done && state != cpu_Crashed && avr->cycle < maxCycles) {

@@ -183,46 +183,34 @@ std::vector<CalCase> calibrationCases() {
   }
   // A competence's entry: every CE tried, the last (lowest) releases; the
   // scans after it succeeded pass over all of them. Then the same with the
-  // last failing too (FAIL, the competence cleared).
-  for (int useOr = 0; useOr < 2; ++useOr) {
-    for (int lastFails = 0; lastFails < 2; ++lastFails) {
-      for (size_t m = 1; m <= 10; ++m) {
-        CalPlan p;
-        const uint32_t win = p.action(kWinAction);
-        const uint32_t comp = p.competence(useOr);
-        for (size_t i = 1; i <= m; ++i) {
-          const uint32_t prio = static_cast<uint32_t>(m + 1 - i);
-          if (i < m)
-            p.ce(comp, win, prio, 1, GT, 100);
-          else
-            p.ce(comp, win, prio, 0, lastFails ? FL : TR);
-        }
-        p.drive(comp, 5);
-        addCase(cases, std::string("competence/") + (useOr ? "or" : "and") + (lastFails ? "-fails" : "-entry"), m, p,
-                "cycle 5\n", 1, 5, work(0, 1, m));
-      }
+  // last failing too (FAIL, the competence cleared). The first m - 1 fail by
+  // `fails` against `value` (the world's senses read 0).
+  const auto entry = [&](const std::string& series, size_t m, bool useOr, Cmp fails, int value, Cmp last) {
+    CalPlan p;
+    const uint32_t win = p.action(kWinAction);
+    const uint32_t comp = p.competence(useOr);
+    for (size_t i = 1; i <= m; ++i) {
+      const uint32_t prio = static_cast<uint32_t>(m + 1 - i);
+      if (i < m)
+        p.ce(comp, win, prio, 1, fails, value);
+      else
+        p.ce(comp, win, prio, 0, last);
     }
-  }
+    p.drive(comp, 5);
+    addCase(cases, series, m, p, "cycle 5\n", 1, 5, work(0, 1, m));
+  };
+  for (int useOr = 0; useOr < 2; ++useOr)
+    for (int lastFails = 0; lastFails < 2; ++lastFails)
+      for (size_t m = 1; m <= 10; ++m)
+        entry(std::string("competence/") + (useOr ? "or" : "and") + (lastFails ? "-fails" : "-entry"), m, useOr != 0,
+              GT, 100, lastFails ? FL : TR);
   // The same entry with the failing CEs' releasers of the other kinds that
-  // read a sense (EQ, NE, LT), whose paths differ from GT's.
-  const std::pair<Cmp, const char*> failWays[] = {
-      {EQ, "competence/and-entry-eq"}, {NE, "competence/and-entry-ne"}, {LT, "competence/and-entry-lt"}};
-  for (const auto& way : failWays)
-    for (size_t m = 1; m <= 6; ++m) {
-      CalPlan p;
-      const uint32_t win = p.action(kWinAction);
-      const uint32_t comp = p.competence(false);
-      for (size_t i = 1; i <= m; ++i) {
-        const uint32_t prio = static_cast<uint32_t>(m + 1 - i);
-        // Fail on the world's senses (0): EQ 100, NE 0, LT -100.
-        if (i < m)
-          p.ce(comp, win, prio, 1, way.first, way.first == EQ ? 100 : way.first == NE ? 0 : -100);
-        else
-          p.ce(comp, win, prio, 0, TR);
-      }
-      p.drive(comp, 5);
-      addCase(cases, way.second, m, p, "cycle 5\n", 1, 5, work(0, 1, m));
-    }
+  // read a sense, whose paths differ from GT's: EQ 100, NE 0, LT -100 fail.
+  for (size_t m = 1; m <= 6; ++m) {
+    entry("competence/and-entry-eq", m, false, EQ, 100, TR);
+    entry("competence/and-entry-ne", m, false, NE, 0, TR);
+    entry("competence/and-entry-lt", m, false, LT, -100, TR);
+  }
   // An OR competence's resume over one priority group whose releasers all
   // fail: each failing CE scans for the next.
   for (size_t m = 1; m <= 8; ++m) {
