@@ -204,6 +204,31 @@ TEST(CheckTarget, DeepNestsOfEveryReleaserAndOutcomeStayWithinTheBound) {
   fs::remove_all(tmp);
 }
 
+// A plan nested deeper than a part's firmware keeps a path for (12 > 8 on
+// the 328P) is an error for that part, with the reason, and none for the
+// 2560 (16), whose firmware runs it.
+TEST(CheckTarget, APlanTooDeepForThePartIsAnErrorThereOnly) {
+  if (!haveFirmware()) GTEST_SKIP() << "no bench firmware in " << firmwareDir() << " (built without avr-gcc)";
+  const std::string plan = std::string(INSTINCT_SOURCE_DIR) + "/firmware/plans/deep12.inst";
+  for (const char* target : kTargets) {
+    SCOPED_TRACE(target);
+    const nlohmann::json j = runJson(shellQuote(INSTINCT_EXE) + " check " + shellQuote(plan) + " --target " + target +
+                                     " --firmware " + shellQuote(firmwareDir()) + " --format json --worlds 0");
+    ASSERT_TRUE(j.is_object());
+    const bool deep = std::any_of(j["findings"].begin(), j["findings"].end(), [](const nlohmann::json& f) {
+      return f["rule"] == "E119" && f["message"].get<std::string>().find("nests 12") != std::string::npos &&
+             f["message"].get<std::string>().find("firmware's 8") != std::string::npos;
+    });
+    if (std::string(target) == "atmega328p") {
+      EXPECT_TRUE(deep) << j["findings"].dump();
+      EXPECT_EQ(j["_status"], 2);
+    } else {
+      EXPECT_FALSE(deep) << j["findings"].dump();
+      EXPECT_EQ(j["_status"], 0);
+    }
+  }
+}
+
 TEST(CheckTarget, ABrokenStackFileIsRefusedNotGuessed) {
   if (!haveFirmware()) GTEST_SKIP() << "no bench firmware in " << firmwareDir() << " (built without avr-gcc)";
   // A firmware folder whose ELF has no .su beside it: the stack bound is
