@@ -3,6 +3,7 @@
 // widths, with and without events; attach() refuses a corrupted image.
 #include <dirent.h>
 
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <regex>
@@ -440,6 +441,7 @@ TEST(Image_Attach, EveryBitFlipIsDetected) {
         ++flips;
         if (RamImagePlanner<uint8_t>::checkImage(bad.data(), bad.size())) ++undetected;
       }
+    std::printf("image of %zu bytes: %zu bit flips tried, %zu undetected\n", good.size(), flips, undetected);
     EXPECT_EQ(flips, good.size() * 8);
     EXPECT_EQ(undetected, 0u);
   }
