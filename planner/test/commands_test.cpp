@@ -1132,3 +1132,89 @@ TEST(Commands_Check, BadReferencesAmongEveryIdAreClassified) {
     }
   }
 }
+
+// ------------------------------------------------- parsing into the record
+
+// runCommand parses an `A` command's fields straight into the kind's next
+// free record: a command refused at a late field has written its first
+// fields there, which must stay invisible, and the next accepted command
+// must fill the record alone.
+TEST(Commands_Record, ARefusalAfterSomeFieldsLeavesTheNextRecordUnused) {
+  Rig<uint8_t> rig;
+  rig.build({"R I 0 0 0 0 1 2", "A A 5 7 -3", "A D 1 5 1 0 0 0 0 0 0 0 0 0"});
+  expectRefused(rig, "A A 6 8 x", Refusal::NotANumber, 3);
+  expectRefused(rig, "A A 6 8 40000", Refusal::OutOfRange, 3);
+  expectRefused(rig, "A A 6 8 -3 4", Refusal::ExtraField, 4);
+  expectRefused(rig, "A A 5 9 9", Refusal::DuplicateId, 1);
+  ASSERT_TRUE(rig.planner().check());
+  ASSERT_TRUE(rig.cmd("A A 9 1 2").ok());
+  EXPECT_EQ(rig.ask("D N 9"), "A A 9 1 2");
+  EXPECT_FALSE(rig.cmd("D N 6").ok());
+  EXPECT_EQ(rig.ask("S C"), "0 0 0 0 1 2");
+}
+
+// With the kind full, the fields still go somewhere (the parsed command),
+// are checked first, and the command is then refused for want of room.
+TEST(Commands_Record, AFullKindStillChecksTheFieldsFirst) {
+  Rig<uint8_t> rig;
+  rig.build({"R I 0 0 0 0 1 1", "A A 5 7 -3", "A D 1 5 1 0 0 0 0 0 0 0 0 0"});
+  expectRefused(rig, "A A 6 8 x", Refusal::NotANumber, 3);
+  expectRefused(rig, "A A 6 8 -40000", Refusal::OutOfRange, 3);
+  expectRefused(rig, "A A 6 8 9", Refusal::NoRoom, 0);
+  expectRefused(rig, "A A 5 8 9", Refusal::NoRoom, 0);  // room is checked before the ID
+}
+
+// A CE's and an APE's parent is no record field: it is kept aside when the
+// command is accepted, also while the plan is linked, whose state shares
+// that memory.
+TEST(Commands_Record, ParentsOfLaterElementsAreKeptWhileLinked) {
+  Rig<uint16_t> rig;
+  rig.build({"R I 1 2 1 2 1 2", "A A 1 7 -3", "A A 2 8 4", "A P 3", "A L 4 3 1 0", "A C 5 0",
+             "A E 6 5 2 1 0 1 2 300 4 5", "A D 7 5 1 0 0 0 0 0 0 0 0 0"});
+  ASSERT_TRUE(rig.planner().check());
+  rig.planner().runPlan();
+  ASSERT_TRUE(rig.planner().linked());
+  rig.build({"A L 8 3 2 1", "A E 9 5 3 2 0 4 0 0 0 0"});
+  ASSERT_TRUE(rig.planner().check());
+  EXPECT_EQ(rig.ask("D N 8"), "A L 8 3 2 1");
+  EXPECT_EQ(rig.ask("D N 9"), "A E 9 5 3 2 0 4 0 0 0 0");
+  EXPECT_EQ(rig.ask("D N 6"), "A E 6 5 2 1 0 1 2 300 4 5");
+}
+
+// The check finds an 8-bit ID in a table as long as the IDs in use reach
+// (to the end of the bitmap byte of the highest): an ID above it, one below
+// it that no element has, and ones at the table's edges.
+TEST(Commands_Check, ReferencesAroundTheEndOfTheIdTable) {
+  struct Case {
+    const char* child;
+    bool ok;
+  };
+  // IDs in use: 1..7 and the drive's; the table ends after ID 15 or 255.
+  for (const char* drive : {"15", "8", "255"}) {
+    for (const Case& c : {Case{"7", true}, Case{"6", false}, Case{"16", false}, Case{"254", false}, Case{"0", false}}) {
+      Rig<uint8_t> rig;
+      rig.build({"R I 0 0 1 1 1 2", "A A 1 7 -3", "A A 7 8 4", "A C 3 0", "A E 2 3 1 1 0 4 0 0 0 0"});
+      const std::string d = std::string("A D ") + drive + " " + c.child + " 1 0 0 0 0 0 0 0 0 0";
+      ASSERT_TRUE(rig.cmd(d).ok()) << d;
+      EXPECT_EQ(rig.planner().check(), c.ok) << d;
+    }
+  }
+  // The highest ID, 255, as a reference.
+  Rig<uint8_t> rig;
+  rig.build({"R I 0 0 0 0 1 1", "A A 255 7 -3", "A D 1 255 1 0 0 0 0 0 0 0 0 0"});
+  EXPECT_TRUE(rig.planner().check());
+}
+
+// kindOfLetter reads a table now: every letter of an `A` command names its
+// kind, and no other character names one.
+TEST(Commands_Record, KindLettersAndNoOthers) {
+  int kinds = 0;
+  for (int c = -128; c < 128; ++c) {
+    Kind k = Kind::Action;
+    if (!kindOfLetter(static_cast<char>(c), k)) continue;
+    ++kinds;
+    EXPECT_EQ(letterOfKind(k), static_cast<char>(c));
+    EXPECT_NE(std::strchr("APCELD", c), nullptr) << c;
+  }
+  EXPECT_EQ(kinds, 6);
+}

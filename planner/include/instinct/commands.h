@@ -14,7 +14,10 @@ struct Output {
 };
 
 // A command split into its letters and numeric fields. group == 0 means the
-// line holds nothing to do (blank, comment only, or a names line).
+// line holds nothing to do (blank, comment only, or a names line). As
+// parseCommand fills it, every field is in v and col; runCommand on a
+// Planner parses an `A` command into the plan's record instead, and keeps
+// only col[0] (v then holds where the record is).
 struct ParsedCommand {
   char group = 0;
   char letter = 0;
@@ -66,133 +69,231 @@ inline const char* commandSpec(char group, char letter) {
 
 }  // namespace detail
 
-// The element kind an `A` command letter adds.
+namespace detail {
+// The `A` command letter of each kind, in kind order.
+constexpr char kKindLetters[] INSTINCT_FLASH = "APCELD";
+}  // namespace detail
+
+// The element kind an `A` command letter adds: by the letters' table, which
+// takes less flash than a switch.
 inline bool kindOfLetter(char letter, Kind& k) {
-  switch (letter) {
-    case 'D': k = Kind::Drive; return true;
-    case 'C': k = Kind::Competence; return true;
-    case 'A': k = Kind::Action; return true;
-    case 'P': k = Kind::ActionPattern; return true;
-    case 'E': k = Kind::CompetenceElement; return true;
-    case 'L': k = Kind::ActionPatternElement; return true;
-    default: return false;
-  }
+  for (uint8_t i = 0; i < kKinds; ++i)
+    if (static_cast<char>(flashByte(detail::kKindLetters + i)) == letter) {
+      k = static_cast<Kind>(i);
+      return true;
+    }
+  return false;
 }
-inline char letterOfKind(Kind k) {
-  static const char kLetters[] INSTINCT_FLASH = "APCELD";
-  return static_cast<char>(flashByte(kLetters + kindIndex(k)));
-}
+inline char letterOfKind(Kind k) { return static_cast<char>(flashByte(detail::kKindLetters + kindIndex(k))); }
 
 namespace detail {
 
-// What ends the text of a line at p (< limit): NUL, CR, LF or a `//` comment.
-__attribute__((always_inline)) inline bool endsText(const char* p, const char* limit) {
-  const char c = *p;
-  return c == '\0' || c == '\r' || c == '\n' || (c == '/' && p + 1 < limit && p[1] == '/');
+// The character at p, or NUL at the limit: the limit ends the text as a NUL
+// does, so the scanner tests one character where it tested a pointer and a
+// character.
+__attribute__((always_inline)) inline char at(const char* p, const char* limit) { return p < limit ? *p : '\0'; }
+// Whether c, the character at p, ends the text: NUL, CR, LF or a `//` comment.
+__attribute__((always_inline)) inline bool endsText(char c, const char* p, const char* limit) {
+  return c == '\0' || c == '\r' || c == '\n' || (c == '/' && at(p + 1, limit) == '/');
 }
-// Whether nothing is left to read at p: the limit, or the end of the text.
-__attribute__((always_inline)) inline bool atEnd(const char* p, const char* limit) {
-  return p == limit || endsText(p, limit);
+__attribute__((always_inline)) inline bool isBlank(char c) { return c == ' ' || c == '\t'; }
+// Whether a space is at p: the usual end of a word, tested first.
+__attribute__((always_inline)) inline bool blankAt(const char* p, const char* limit) { return p < limit && *p == ' '; }
+__attribute__((always_inline)) inline bool endsWord(char c, const char* p, const char* limit) {
+  return isBlank(c) || endsText(c, p, limit);
 }
-__attribute__((always_inline)) inline bool endsWord(const char* p, const char* limit) { return *p == ' ' || *p == '\t' || endsText(p, limit); }
+// The same at p, out of line: the command words' tests, where flash counts
+// more than a call. What ends a text is at most '/', so a letter or digit
+// is told apart before the call.
+__attribute__((noinline)) inline bool textEndsAt(const char* p, const char* limit) { return endsText(at(p, limit), p, limit); }
+__attribute__((noinline)) inline bool wordEndsAt(const char* p, const char* limit) { return endsWord(at(p, limit), p, limit); }
 __attribute__((always_inline)) inline const char* skipBlanks(const char* p, const char* limit) {
-  while (p < limit && (*p == ' ' || *p == '\t')) ++p;
+  while (isBlank(at(p, limit))) ++p;
   return p;
 }
-__attribute__((always_inline)) inline const char* wordEnd(const char* p, const char* limit) {
-  while (p < limit && !endsWord(p, limit)) ++p;
-  return p;
+
+// skipBlanks out of line, for the command words: flash counts more there
+// than a call.
+__attribute__((noinline)) inline const char* blanksFrom(const char* p, const char* limit) { return skipBlanks(p, limit); }
+
+// The largest value of each field type, by the type letter's low five bits
+// (b 2, c 3, i 9, n 14, p 16, r 18, s 19, u 21): one table read where a
+// chain of compares stood. A byte holds it: every largest value but the
+// flag's (1) ends in 0xFF, so the table holds its high byte, 0 for 255 and
+// 1 for the flag. A largest value above 255 also means a field two bytes
+// wide in its record (fieldWidth).
+template <class Id>
+struct FieldMax {
+  static uint16_t of(char type) {
+    constexpr uint8_t kId = IdTraits<Id>::kMax >> 8;
+    static const uint8_t kHigh[22] INSTINCT_FLASH = {0, 0, 1, 0, 0, 0, 0, 0, 0, kId, 0, 0, 0, 0, kId, 0, kId, 0, kId, 0x7F, 0, 0xFF};
+    const uint8_t h = flashByte(kHigh + (static_cast<uint8_t>(type) & 31));
+    return h == 1 ? 1 : static_cast<uint16_t>((h << 8) | 0xFF);
+  }
+};
+
+// Refusals of field `field`, made out of line and off the hot path. At p:
+// the field starts at p. In p: p is in or just after the field's text, which
+// starts after the blank before it (fields are blank-separated), so the
+// scanner need not keep each field's start.
+__attribute__((noinline)) inline CommandResult refusalAt(Refusal r, uint8_t field, const char* s, const char* p) {
+  return CommandResult{r, field, static_cast<uint16_t>(p - s + 1)};
+}
+__attribute__((noinline)) inline CommandResult refusalIn(Refusal r, uint8_t field, const char* s, const char* p) {
+  while (p > s && !isBlank(p[-1])) --p;
+  return refusalAt(r, field, s, p);
+}
+
+// The fields of a command, spec giving their types, from p; s is the line,
+// for columns. With `record`, each goes to out as the bytes of its record
+// field (fieldWidth), except a parent; otherwise each goes to out as a
+// uint16_t (pc.v), and its column to col unless col is null. A success has no
+// field or column to name, so it returns in them the number of fields read
+// and the parent read. Out of line and with few live values, so that they
+// stay in registers on AVR, and all in registers: no frame.
+template <class Id>
+__attribute__((noinline)) CommandResult scanFields(const char* p, const char* const limit, const char* spec, uint8_t* out,
+                                                   bool record, const char* const s, uint16_t* col) {
+  uint16_t parent = 0;
+  for (uint8_t f = 0;; ++f) {
+    const char type = static_cast<char>(flashByte(spec + f));
+    const uint8_t field = static_cast<uint8_t>(f + 1);
+    char c;
+    while (isBlank(c = at(p, limit))) ++p;
+    uint8_t d = static_cast<uint8_t>(c - '0');
+    bool negative = false;
+    if (d > 9) {  // not a digit: the end of the text, a sign, or no number
+      if (endsText(c, p, limit)) {
+        if (type) return refusalAt(Refusal::MissingField, field, s, p);
+        return CommandResult{Refusal::None, f, parent};
+      }
+      if (!type) return refusalAt(Refusal::ExtraField, field, s, p);
+      if (c != '-') return refusalAt(Refusal::NotANumber, field, s, p);
+      negative = true;
+      d = static_cast<uint8_t>(at(++p, limit) - '0');
+      if (d > 9) return refusalIn(Refusal::NotANumber, field, s, p);
+    } else if (!type) {
+      return refusalAt(Refusal::ExtraField, field, s, p);
+    }
+    if (col) col[f] = static_cast<uint16_t>(p - negative - s + 1);
+    uint16_t v = d;
+    bool big = false;  // beyond 65535
+    for (;;) {
+      if (++p == limit) {
+        c = '\0';
+        break;
+      }
+      c = *p;
+      d = static_cast<uint8_t>(c - '0');
+      if (d > 9) break;
+      // Only a value of 6400 or more can overflow: one test of its high byte.
+      if (static_cast<uint8_t>(v >> 8) >= 25 && (v > 6553 || (v == 6553 && d > 5)))
+        big = true;
+      else
+        v = static_cast<uint16_t>(v * 10 + d);
+    }
+    if (c != ' ' && !endsWord(c, p, limit)) return refusalIn(Refusal::NotANumber, field, s, p);
+    uint16_t max = FieldMax<Id>::of(type);
+    if (negative) {  // rare: only signed fields take a sign, and -0 anywhere
+      if (type == 's')
+        max = 32768;
+      else if (v)
+        big = true;
+    }
+    if (big || v > max || (type == 'i' && v == 0)) return refusalIn(Refusal::OutOfRange, field, s, p);
+    if (negative) v = static_cast<uint16_t>(-v);
+    if (!record) {
+      __builtin_memcpy(out, &v, sizeof v);  // pc.v[f]
+      out += sizeof v;
+    } else if (type == 'p') {
+      parent = v;
+    } else {
+      *out++ = static_cast<uint8_t>(v);
+      if (max > 255) *out++ = static_cast<uint8_t>(v >> 8);
+    }
+  }
+}
+
+// The scanner behind parseCommand and runCommand: the command's words, then
+// its fields (scanFields). Given a planner (runCommand), an `A` command's
+// fields go straight into the planner's next free record: no per-field
+// array to fill and copy again, and only field 1's column kept. One
+// instantiation serves both, as the core's flash is budgeted.
+template <class Id>
+__attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, ParsedCommand& pc, Planner<Id>* t) {
+  pc.group = 0;
+  pc.letter = 0;
+  pc.n = 0;
+  const char* const limit = s + len;
+  const char* p = blanksFrom(s, limit);
+  char c = at(p, limit);
+  if (c <= '/' && textEndsAt(p, limit)) return CommandResult();
+  // Each word test looks for the usual one blank first (blankAt), and only
+  // then, out of line, for the other ends of a word.
+  if (c == 'P' && limit - p >= 4 && p[1] == 'L' && p[2] == 'A' && p[3] == 'N' &&
+      (blankAt(p + 4, limit) || wordEndsAt(p + 4, limit))) {
+    p = blanksFrom(p + 4, limit);
+    c = at(p, limit);
+    if (c <= '/' && textEndsAt(p, limit)) return CommandResult();
+  }
+  pc.commandColumn = static_cast<uint16_t>(p - s + 1);
+  const CommandResult unknown{Refusal::UnknownCommand, 0, pc.commandColumn};
+  const char group = c;
+  ++p;
+  if (!blankAt(p, limit) && !wordEndsAt(p, limit)) {
+    // A longer word: a names line, or no command.
+    const char* const word = p - 1;
+    while (!wordEndsAt(p, limit)) ++p;
+    static const char kElem[] INSTINCT_FLASH = "PELEM";
+    static const char kAction[] INSTINCT_FLASH = "RACTION";
+    static const char kSense[] INSTINCT_FLASH = "RSENSE";
+    const size_t n = static_cast<size_t>(p - word);
+    if (wordIs(word, n, kElem) || wordIs(word, n, kAction) || wordIs(word, n, kSense)) return CommandResult();
+    return unknown;
+  }
+  p = blanksFrom(p, limit);
+  const char letter = at(p, limit);
+  if (letter <= '/' && textEndsAt(p, limit)) return unknown;
+  ++p;
+  if (!blankAt(p, limit) && !wordEndsAt(p, limit)) return unknown;
+  const char* spec;
+  Kind kind = Kind::Action;
+  if (group == 'A')
+    spec = kindOfLetter(letter, kind) ? fieldSpec(kind) : nullptr;
+  else
+    spec = commandSpec(group, letter);
+  if (!spec) return unknown;
+  // Record bytes go to the sink's slot; with no room left, to pc.v, as the
+  // command is refused (NoRoom) once its fields have passed. Other commands'
+  // fields go to pc.v, 16 bits each.
+  const bool record = t && group == 'A';
+  uint8_t* out = reinterpret_cast<uint8_t*>(pc.v);
+  uint8_t* const slot = record ? t->nextRecord(kind) : nullptr;
+  if (slot) out = slot;
+  p = blanksFrom(p, limit);
+  pc.col[0] = static_cast<uint16_t>(p - s + 1);
+  const CommandResult r = scanFields<Id>(p, limit, spec, out, record, s, t ? nullptr : pc.col);
+  if (!r.ok()) return r;
+  pc.n = r.field;
+  pc.group = group;
+  pc.letter = letter;
+  pc.kind = kind;
+  if (!record) return CommandResult();
+  // pc.v holds no fields here (or only scratch, with no room): it takes the
+  // record they went to, and the parent comes back as the column of this
+  // success, for runCommand to add the element. Nothing of this on the stack.
+  __builtin_memcpy(pc.v, &slot, sizeof slot);
+  return CommandResult{Refusal::None, 0, r.column};
 }
 
 }  // namespace detail
 
 // Splits and range-checks one line for ID type Id. Comments (`//`), a CR LF
 // ending, a `PLAN ` prefix and names lines (PELEM, RACTION, RSENSE) are
-// handled here; a refusal names the field and its column. Written for speed,
-// as a robot parses every line of its plan at boot: one pass, and a field's
-// characters are looked at once, as digits, until one is not a digit. Out of
-// line, so that its few live values stay in registers.
+// handled here; a refusal names the field and its column.
 template <class Id>
-__attribute__((noinline)) CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
-  using detail::skipBlanks;
-  using detail::wordEnd;
-  pc.group = 0;
-  pc.letter = 0;
-  pc.n = 0;
-  const char* const limit = s + len;
-  const char* p = skipBlanks(s, limit);
-  if (detail::atEnd(p, limit)) return CommandResult();
-  const char* end = wordEnd(p, limit);
-  if (end - p == 4 && p[0] == 'P' && p[1] == 'L' && p[2] == 'A' && p[3] == 'N') {
-    p = skipBlanks(end, limit);
-    if (detail::atEnd(p, limit)) return CommandResult();
-    end = wordEnd(p, limit);
-  }
-  pc.commandColumn = static_cast<uint16_t>(p - s + 1);
-  const CommandResult unknown{Refusal::UnknownCommand, 0, pc.commandColumn};
-  if (end - p != 1) {
-    static const char kElem[] INSTINCT_FLASH = "PELEM";
-    static const char kAction[] INSTINCT_FLASH = "RACTION";
-    static const char kSense[] INSTINCT_FLASH = "RSENSE";
-    const size_t n = static_cast<size_t>(end - p);
-    if (detail::wordIs(p, n, kElem) || detail::wordIs(p, n, kAction) || detail::wordIs(p, n, kSense))
-      return CommandResult();
-    return unknown;
-  }
-  const char group = *p;
-  p = skipBlanks(end, limit);
-  if (detail::atEnd(p, limit) || wordEnd(p, limit) != p + 1) return unknown;
-  const char letter = *p++;
-  const char* spec;
-  Kind kind = Kind::Action;
-  if (group == 'A')
-    spec = kindOfLetter(letter, kind) ? fieldSpec(kind) : nullptr;
-  else
-    spec = detail::commandSpec(group, letter);
-  if (!spec) return unknown;
-  for (uint8_t f = 0;; ++f) {
-    const char type = static_cast<char>(flashByte(spec + f));
-    p = skipBlanks(p, limit);
-    const bool more = p < limit && !detail::endsText(p, limit);  // !atEnd(), as -Os keeps this loop tighter
-    const uint16_t col = static_cast<uint16_t>(p - s + 1);
-    const uint8_t field = static_cast<uint8_t>(f + 1);
-    if (!type) {
-      if (more) return CommandResult{Refusal::ExtraField, field, col};
-      break;
-    }
-    if (!more) return CommandResult{Refusal::MissingField, field, col};
-    const bool negative = *p == '-';
-    p += negative;
-    const char* const digits = p;
-    uint16_t v = 0;
-    bool big = false;  // beyond 65535
-    for (; p < limit; ++p) {
-      const uint8_t d = static_cast<uint8_t>(*p - '0');
-      if (d > 9) {
-        if (!detail::endsWord(p, limit)) return CommandResult{Refusal::NotANumber, field, col};
-        break;
-      }
-      if (v >= 6553 && (v > 6553 || d > 5))
-        big = true;
-      else
-        v = static_cast<uint16_t>(v * 10 + d);
-    }
-    if (p == digits) return CommandResult{Refusal::NotANumber, field, col};
-    const uint16_t max = type == 'b'   ? 1
-                         : type == 'c' ? 255
-                         : type == 'u' ? 65535
-                         : type == 's' ? (negative ? 32768 : 32767)
-                                       : IdTraits<Id>::kMax;
-    if (big || v > max || (negative && v && type != 's') || (type == 'i' && v == 0))
-      return CommandResult{Refusal::OutOfRange, field, col};
-    pc.v[f] = negative ? static_cast<uint16_t>(-v) : v;
-    pc.col[f] = col;
-    pc.n = field;
-  }
-  pc.group = group;
-  pc.letter = letter;
-  pc.kind = kind;
-  return CommandResult();
+CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
+  return detail::scanCommand<Id>(s, len, pc, nullptr);
 }
 
 namespace detail {
@@ -294,27 +395,24 @@ __attribute__((noinline)) CommandResult replyCommand(Target& t, const ParsedComm
 
 }  // namespace detail
 
-// Carries out a parsed command on a target (Planner or ImagePlanner).
+namespace detail {
+
+// Every command but `A`.
 template <class Target>
-CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* out) {
+CommandResult executeOther(Target& t, const ParsedCommand& pc, const Output* out) {
   using Id = typename Target::IdType;
   switch (pc.group) {
     case 0: return CommandResult();
-    case 'A': {
-      if (t.readOnly()) return detail::refusal(pc, Refusal::ReadOnly, 0);
-      const Refusal r = t.addFields(pc.kind, pc.v, pc.n);
-      return r == Refusal::None ? CommandResult() : detail::refusal(pc, r, r == Refusal::DuplicateId ? 1 : 0);
-    }
     case 'R':
-      if (t.readOnly()) return detail::refusal(pc, Refusal::ReadOnly, 0);
+      if (t.readOnly()) return refusal(pc, Refusal::ReadOnly, 0);
       if (pc.letter == 'C') {
         t.clear();
         return CommandResult();
       } else {
         Counts<Id> cap;
-        for (uint8_t i = 0; i < kKinds; ++i) cap.n[detail::listedKind(i)] = static_cast<Id>(pc.v[i]);
+        for (uint8_t i = 0; i < kKinds; ++i) cap.n[listedKind(i)] = static_cast<Id>(pc.v[i]);
         const Refusal r = t.reserve(cap);
-        return r == Refusal::None ? CommandResult() : detail::refusal(pc, r, 0);
+        return r == Refusal::None ? CommandResult() : refusal(pc, r, 0);
       }
     case 'M': {
       Kind kind = Kind::Action;
@@ -323,8 +421,7 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
       const uint8_t first = pc.letter == 'N' ? 1 : 0;
       for (uint8_t i = 0; i < kEvents; ++i)
         if (pc.v[first + i]) flags = static_cast<uint8_t>(flags | (1u << i));
-      if (pc.letter == 'N' && !t.find(static_cast<Id>(pc.v[0]), kind, index))
-        return detail::refusal(pc, Refusal::NotFound, 1);
+      if (pc.letter == 'N' && !t.find(static_cast<Id>(pc.v[0]), kind, index)) return refusal(pc, Refusal::NotFound, 1);
 #if INSTINCT_MONITOR
       if (pc.letter == 'N')
         t.setMonitorFlags(kind, index, flags);
@@ -333,8 +430,24 @@ CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* o
 #endif
       return CommandResult();
     }
-    default: return detail::replyCommand(t, pc, out);
+    default: return replyCommand(t, pc, out);
   }
+}
+
+inline CommandResult added(const ParsedCommand& pc, Refusal r) {
+  return r == Refusal::None ? CommandResult() : refusal(pc, r, r == Refusal::DuplicateId ? 1 : 0);
+}
+
+}  // namespace detail
+
+// Carries out a parsed command on a target (Planner or ImagePlanner).
+template <class Target>
+CommandResult executeCommand(Target& t, const ParsedCommand& pc, const Output* out) {
+  if (pc.group == 'A') {
+    if (t.readOnly()) return detail::refusal(pc, Refusal::ReadOnly, 0);
+    return detail::added(pc, t.addFields(pc.kind, pc.v, pc.n));
+  }
+  return detail::executeOther(t, pc, out);
 }
 
 // Parses and carries out one command line.
@@ -344,6 +457,23 @@ CommandResult runCommand(Target& t, const char* line, size_t len, const Output* 
   const CommandResult r = parseCommand<typename Target::IdType>(line, len, pc);
   if (!r.ok()) return r;
   return executeCommand(t, pc, out);
+}
+
+// The same on a Planner, as a robot loads its plan: an `A` command is parsed
+// straight into the plan's next free record, which holds nothing until the
+// command is accepted (Planner::addRecord), so a refused command still
+// changes nothing.
+template <class Id>
+CommandResult runCommand(Planner<Id>& t, const char* line, size_t len, const Output* out = nullptr) {
+  ParsedCommand pc;
+  const CommandResult r = detail::scanCommand<Id>(line, len, pc, &t);
+  if (!r.ok()) return r;
+  if (pc.group == 'A') {
+    uint8_t* record;
+    __builtin_memcpy(&record, pc.v, sizeof record);
+    return detail::added(pc, t.addRecord(pc.kind, record, r.column));
+  }
+  return detail::executeOther(t, pc, out);
 }
 
 }  // namespace instinct

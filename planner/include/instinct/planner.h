@@ -57,21 +57,18 @@ struct PlannerConfig {
 
 // The IDs in use, for the duplicate check of every `A` command: a bitmap
 // with 8-bit IDs (32 bytes); with 16-bit IDs the plan is searched instead.
-// The bitmap also ranks an ID among the IDs in use, for the check's lookups.
+// The bitmap also bounds the IDs in use, for the size of the check's lookup table.
 template <class Id>
 struct IdsInUse {
   static constexpr bool kKept = false;
-  static constexpr uint8_t kPrefixBytes = 1;
   bool has(Id) const { return false; }
   void add(Id) {}
   void clear() {}
-  void prefixes(uint8_t*) const {}
-  uint8_t rank(Id, const uint8_t*) const { return 0; }
+  uint16_t bound() const { return 0; }
 };
 template <>
 struct IdsInUse<uint8_t> {
   static constexpr bool kKept = true;
-  static constexpr uint8_t kPrefixBytes = 32;
   uint8_t bits[32] = {};
   __attribute__((always_inline)) static uint8_t bit(uint8_t id) { return bitOf(id); }
   __attribute__((always_inline)) static uint8_t byteOf(uint8_t id) { return byteOfBit(id); }
@@ -80,23 +77,11 @@ struct IdsInUse<uint8_t> {
   void clear() {
     for (uint8_t& b : bits) b = 0;
   }
-  __attribute__((always_inline)) static uint8_t ones(uint8_t b) {
-    static const uint8_t kOnes[16] INSTINCT_FLASH = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-    const uint8_t high = static_cast<uint8_t>(static_cast<uint8_t>((b >> 4) | (b << 4)) & 15);  // one SWAP on AVR
-    return static_cast<uint8_t>(flashByte(kOnes + (b & 15)) + flashByte(kOnes + high));
-  }
-  // prefix[j]: the IDs in use below 8 * j (IDs are 1..255, so a byte holds it).
-  void prefixes(uint8_t* prefix) const {
-    uint8_t n = 0;
-    for (uint8_t j = 0; j < 32; ++j) {
-      prefix[j] = n;
-      n = static_cast<uint8_t>(n + ones(bits[j]));
-    }
-  }
-  // The IDs in use below id.
-  __attribute__((always_inline)) uint8_t rank(uint8_t id, const uint8_t* prefix) const {
-    const uint8_t j = byteOf(id);
-    return static_cast<uint8_t>(prefix[j] + ones(static_cast<uint8_t>(bits[j] & (bit(id) - 1))));
+  // Every ID in use is below this: 8 past the last bitmap byte with a bit.
+  uint16_t bound() const {
+    uint8_t j = 32;
+    while (j && !bits[j - 1]) --j;
+    return static_cast<uint16_t>(j * 8u);
   }
 };
 
@@ -185,34 +170,52 @@ class Planner {
   Refusal add(const ElementFields& e) { return addFields(e.kind, e.f, e.n); }
   // add() from the fields of a parsed command: f[0..n) in command order.
   Refusal addFields(Kind kind, const uint16_t* f, uint8_t n) {
-    const uint8_t k = kindIndex(kind);
-    if (engine_.plan_.count.n[k] >= cap_.n[k]) return Refusal::NoRoom;
-    Kind ok = Kind::Action;
-    Id oi = 0;
-    if (IdsInUse<Id>::kKept ? ids_.has(static_cast<Id>(f[0])) : find(static_cast<Id>(f[0]), ok, oi))
-      return Refusal::DuplicateId;
-    ids_.add(static_cast<Id>(f[0]));
-    if (linked_) unlink();
-    const Id index = engine_.plan_.count.n[k];
-    uint8_t* p = rec(kind, index);
+    uint8_t* const record = nextRecord(kind);
+    if (!record) return Refusal::NoRoom;
+    uint8_t* p = record;
+    uint16_t parent = 0;
     const char* spec = fieldSpec(kind);
     for (uint8_t i = 0; i < n; ++i) {
       const char t = static_cast<char>(flashByte(spec + i));
       if (t == 'p') {
-        writeId<Id>(parentSlot(kind, index), f[i]);
+        parent = f[i];
         continue;
       }
       p[0] = static_cast<uint8_t>(f[i]);
       if (fieldWidth<Id>(t) == 2) p[1] = static_cast<uint8_t>(f[i] >> 8);
       p += fieldWidth<Id>(t);
     }
+    return addRecord(kind, record, parent);
+  }
+  // Where the next element of a kind is written before addRecord() adds it:
+  // the first free record, which no check, link or plan cycle reads, so
+  // bytes written there change nothing until then. Null when the kind is full.
+  uint8_t* nextRecord(Kind kind) {
+    const Id i = engine_.plan_.count.n[kindIndex(kind)];
+    return i < cap_.n[kindIndex(kind)] ? rec(kind, i) : nullptr;
+  }
+  // Adds the element whose record bytes are at `record`, what nextRecord(kind)
+  // gave (a CE's or APE's parent aside, given here). Refused, the plan
+  // unchanged, when the ID is taken or no room is left for that kind (record
+  // is then null).
+  Refusal addRecord(Kind kind, const uint8_t* record, uint16_t parent) {
+    if (!record) return Refusal::NoRoom;
+    const uint8_t k = kindIndex(kind);
+    const Id index = engine_.plan_.count.n[k];
+    const Id id = readId<Id, RamMem>(record);
+    Kind ok = Kind::Action;
+    Id oi = 0;
+    if (IdsInUse<Id>::kKept ? ids_.has(id) : find(id, ok, oi)) return Refusal::DuplicateId;
+    ids_.add(id);
+    if (linked_) unlink();
+    if (kind == Kind::CompetenceElement || kind == Kind::ActionPatternElement) writeId<Id>(parentSlot(kind, index), parent);
     // Its monitor flags and counters are 0 already: reserve() cleared them,
     // and records only ever move within [0, count).
-    ++engine_.plan_.count.n[k];
+    engine_.plan_.count.n[k] = static_cast<Id>(index + 1);
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idKind) {
-      cfg_.idKind[f[0]] = static_cast<uint8_t>(k + 1);
-      cfg_.idIndex[f[0]] = index;
+      cfg_.idKind[id] = static_cast<uint8_t>(k + 1);
+      cfg_.idIndex[id] = index;
     }
 #endif
     changed_ = true;
@@ -260,8 +263,9 @@ class Planner {
   // Checks SPEC §12 and links the plan if anything changed since the last
   // check, reporting each problem to config.problems. True when well formed
   // (the runtime state is then reset to its initial values). With 8-bit IDs
-  // it takes one byte of stack per element plus 32 while it runs (see
-  // Lookup); runPlan() and processTimers() check first when the plan changed.
+  // it takes a byte of stack per ID up to the highest in use, rounded up to
+  // 8, at most 256, while it runs (see Lookup); runPlan() and
+  // processTimers() check first when the plan changed.
   bool check() {
     if (!changed_) return wellFormed_;
     return checkNow();
@@ -289,24 +293,27 @@ class Planner {
   // The plan cycle's test: inline, so an unchanged plan costs one flag.
   bool ready() { return changed_ ? checkNow() : wellFormed_; }
 
-  // The check's ID lookups. With 8-bit IDs the bitmap of IDs in use ranks an
-  // ID, and a table on the stack, a byte per element, holds the element of
-  // each rank as its number across the kinds in kind order: a lookup is a
-  // few reads, where a scan of the plan took 400 cycles on AVR. Otherwise
+  // The check's ID lookups. With 8-bit IDs a table on the stack, indexed by
+  // ID, holds the element of each ID in use (below IdsInUse::bound(), at
+  // most 256 bytes; R5 plans number their IDs from 1, so about a byte per
+  // element): a lookup is a compare and a read, where ranking the ID in the
+  // bitmap took 80 cycles on AVR, and a scan of the plan 400. Otherwise
   // find() (the ID directory, or a scan).
   struct Lookup {
-    uint8_t prefix[IdsInUse<Id>::kPrefixBytes];
-    uint8_t* element = nullptr;
+    uint8_t* element = nullptr;  // kNoEntry where no element has the ID
+    uint16_t size = 0;
   };
+  static constexpr uint8_t kNoEntry = 0xFF;  // element numbers are 0..254
   // The element of an ID as its number across the kinds in kind order
   // (Actions, Patterns, Competences, CEs, APEs, Drives). For the first three
   // kinds that is the child handle, and a pattern's or competence's node
   // number is it minus the Actions. kNoElement when no element has the ID.
   static constexpr Wide<Id> kNoElement = static_cast<Wide<Id>>(~static_cast<Wide<Id>>(0));
-  __attribute__((noinline)) Wide<Id> elementOf(const Lookup& l, Id id) const {
+  Wide<Id> elementOf(const Lookup& l, Id id) const {
     if (IdsInUse<Id>::kKept) {
-      if (!ids_.has(static_cast<uint8_t>(id))) return kNoElement;
-      return l.element[ids_.rank(static_cast<uint8_t>(id), l.prefix)];
+      if (id >= l.size) return kNoElement;
+      const uint8_t e = l.element[id];
+      return e == kNoEntry ? kNoElement : e;
     }
     Kind k = Kind::Action;
     Id i = 0;
@@ -316,12 +323,12 @@ class Planner {
     return g;
   }
   void fillLookup(Lookup& l) const {
-    ids_.prefixes(l.prefix);
+    for (uint16_t i = 0; i < l.size; ++i) l.element[i] = kNoEntry;
     uint8_t g = 0;
     for (uint8_t k = 0; k < kKinds; ++k) {
       const uint8_t* p = engine_.plan_.base[k];
       const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
-      for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) l.element[ids_.rank(*p, l.prefix)] = g++;
+      for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) l.element[*p] = g++;
     }
   }
 
@@ -332,7 +339,8 @@ class Planner {
     Lookup l;
     if (IdsInUse<Id>::kKept) {  // else elementOf() uses find()
       // With 8-bit IDs at most 255 elements: IDs are unique and 1..255.
-      l.element = static_cast<uint8_t*>(__builtin_alloca(Runtime<Id>::total(engine_.plan_.count) + 1));
+      l.size = ids_.bound();
+      l.element = static_cast<uint8_t*>(__builtin_alloca(l.size));
       fillLookup(l);
     }
     if (!resolve(false, l)) return false;
@@ -505,20 +513,25 @@ class Planner {
 #endif
     }
     uint8_t* record(Id i) const { return records + View::scaled(i, size); }
-    void operator()(Id a, Id b) const {
+    // Inline and apart from the flags: the byte swap alone needs no saved
+    // registers, where one body for both cost 60 cycles a swap on AVR.
+    __attribute__((always_inline)) void operator()(Id a, Id b) const {
       swapBytes(record(a), record(b), size);
 #if INSTINCT_MONITOR
-      if (rt) {
-        const auto ga = static_cast<typename Runtime<Id>::G>(flagsBase + a);
-        const auto gb = static_cast<typename Runtime<Id>::G>(flagsBase + b);
-        const uint8_t fa = rt->flagsAt(ga);
-        rt->setFlagsAt(ga, rt->flagsAt(gb));
-        rt->setFlagsAt(gb, fa);
-      }
+      if (rt) swapFlags(a, b);
 #endif
     }
+#if INSTINCT_MONITOR
+    __attribute__((noinline)) void swapFlags(Id a, Id b) const {
+      const auto ga = static_cast<typename Runtime<Id>::G>(flagsBase + a);
+      const auto gb = static_cast<typename Runtime<Id>::G>(flagsBase + b);
+      const uint8_t fa = rt->flagsAt(ga);
+      rt->setFlagsAt(ga, rt->flagsAt(gb));
+      rt->setFlagsAt(gb, fa);
+    }
+#endif
   };
-  static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
+  __attribute__((always_inline)) static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
     do {
       const uint8_t t = *a;
       *a++ = *b;
