@@ -381,7 +381,8 @@ class Planner {
   // SPEC §12 references. The check pass reports each problem and counts
   // every node's children (in the node firsts); the convert pass (on a plan
   // that passed) turns parents into node numbers and children into handles.
-  bool resolve(bool convert, const Lookup& l) {
+  bool resolve(bool convert, const Lookup& lookup) {
+    const Lookup l = lookup;  // a copy -Os keeps in registers, not read through the reference per lookup
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
       cfg_.problems(Problem{c, k, engine_.plan_.idOf(k, i), field, ref});
