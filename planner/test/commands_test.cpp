@@ -1218,3 +1218,22 @@ TEST(Commands_Record, KindLettersAndNoOthers) {
   }
   EXPECT_EQ(kinds, 6);
 }
+
+// The scanner passes the one blank after a field as it ends the number: a
+// refusal of that field still names the field's own column, whatever ends it.
+TEST(Commands_Record, ARefusedFieldNamesItsColumnWhateverEndsIt) {
+  Rig<uint8_t> rig;
+  rig.build({"R I 0 0 0 0 0 2"});
+  expectRefused(rig, "A A 6 300 7", Refusal::OutOfRange, 2, 7);
+  expectRefused(rig, "A A 6 300", Refusal::OutOfRange, 2, 7);
+  expectRefused(rig, "A A 6 300  7", Refusal::OutOfRange, 2, 7);
+  expectRefused(rig, "A A 6 300\t7", Refusal::OutOfRange, 2, 7);
+  expectRefused(rig, "A A 6 300// 7", Refusal::OutOfRange, 2, 7);
+  expectRefused(rig, "A A 6 -1 7", Refusal::OutOfRange, 2, 7);
+  expectRefused(rig, "A A 6 7 40000 ", Refusal::OutOfRange, 3, 9);
+  expectRefused(rig, "A A 6 3x 7", Refusal::NotANumber, 2, 7);
+  expectRefused(rig, "A A 6 - 7", Refusal::NotANumber, 2, 7);
+  expectRefused(rig, "A A 0 7 1", Refusal::OutOfRange, 1, 5);
+  ASSERT_TRUE(rig.cmd("A A 6 7 -8 ").ok());
+  EXPECT_EQ(rig.ask("D N 6"), "A A 6 7 -8");
+}

@@ -192,7 +192,10 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
       else
         v = static_cast<uint16_t>(v * 10 + d);
     }
-    if (c != ' ' && !endsWord(c, p, limit)) return refusalIn(Refusal::NotANumber, field, s, p);
+    if (c == ' ')
+      ++p;  // the usual one blank after a field, passed here rather than read again
+    else if (!endsWord(c, p, limit))
+      return refusalIn(Refusal::NotANumber, field, s, p);
     uint16_t max = FieldMax<Id>::of(type);
     if (negative) {  // rare: only signed fields take a sign, and -0 anywhere
       if (type == 's')
@@ -200,7 +203,8 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
       else if (v)
         big = true;
     }
-    if (big || v > max || (type == 'i' && v == 0)) return refusalIn(Refusal::OutOfRange, field, s, p);
+    // p - 1 is in the field: its last digit, or the blank just passed.
+    if (big || v > max || (type == 'i' && v == 0)) return refusalIn(Refusal::OutOfRange, field, s, p - 1);
     if (negative) v = static_cast<uint16_t>(-v);
     if (!record) {
       __builtin_memcpy(out, &v, sizeof v);  // pc.v[f]
