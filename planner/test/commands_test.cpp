@@ -1205,8 +1205,8 @@ TEST(Commands_Check, ReferencesAroundTheEndOfTheIdTable) {
   EXPECT_TRUE(rig.planner().check());
 }
 
-// kindOfLetter reads a table now: every letter of an `A` command names its
-// kind, and no other character names one.
+// kindOfLetter and letterOfKind (which reads a flash table) agree: every
+// letter of an `A` command names its kind, and no other character names one.
 TEST(Commands_Record, KindLettersAndNoOthers) {
   int kinds = 0;
   for (int c = -128; c < 128; ++c) {

@@ -74,15 +74,17 @@ namespace detail {
 constexpr char kKindLetters[] INSTINCT_FLASH = "APCELD";
 }  // namespace detail
 
-// The element kind an `A` command letter adds: by the letters' table, which
-// takes less flash than a switch.
+// The element kind an `A` command letter adds.
 inline bool kindOfLetter(char letter, Kind& k) {
-  for (uint8_t i = 0; i < kKinds; ++i)
-    if (static_cast<char>(flashByte(detail::kKindLetters + i)) == letter) {
-      k = static_cast<Kind>(i);
-      return true;
-    }
-  return false;
+  switch (letter) {
+    case 'D': k = Kind::Drive; return true;
+    case 'C': k = Kind::Competence; return true;
+    case 'A': k = Kind::Action; return true;
+    case 'P': k = Kind::ActionPattern; return true;
+    case 'E': k = Kind::CompetenceElement; return true;
+    case 'L': k = Kind::ActionPatternElement; return true;
+    default: return false;
+  }
 }
 inline char letterOfKind(Kind k) { return static_cast<char>(flashByte(detail::kKindLetters + kindIndex(k))); }
 
@@ -97,15 +99,13 @@ __attribute__((always_inline)) inline bool endsText(char c, const char* p, const
   return c == '\0' || c == '\r' || c == '\n' || (c == '/' && at(p + 1, limit) == '/');
 }
 __attribute__((always_inline)) inline bool isBlank(char c) { return c == ' ' || c == '\t'; }
-// Whether a space is at p: the usual end of a word, tested first.
-__attribute__((always_inline)) inline bool blankAt(const char* p, const char* limit) { return p < limit && *p == ' '; }
 __attribute__((always_inline)) inline bool endsWord(char c, const char* p, const char* limit) {
   return isBlank(c) || endsText(c, p, limit);
 }
-// The same at p, out of line: the command words' tests, where flash counts
-// more than a call. What ends a text is at most '/', so a letter or digit
-// is told apart before the call.
-__attribute__((noinline)) inline bool textEndsAt(const char* p, const char* limit) { return endsText(at(p, limit), p, limit); }
+// endsWord at p, out of line: the command words' tests, where flash counts
+// more than a call. After blanks were skipped it also tells whether the
+// text ends there, and what ends a text is at most '/', so a letter or
+// digit is told apart before the call.
 __attribute__((noinline)) inline bool wordEndsAt(const char* p, const char* limit) { return endsWord(at(p, limit), p, limit); }
 __attribute__((always_inline)) inline const char* skipBlanks(const char* p, const char* limit) {
   while (isBlank(at(p, limit))) ++p;
@@ -231,20 +231,20 @@ __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, P
   const char* const limit = s + len;
   const char* p = blanksFrom(s, limit);
   char c = at(p, limit);
-  if (c <= '/' && textEndsAt(p, limit)) return CommandResult();
-  // Each word test looks for the usual one blank first (blankAt), and only
-  // then, out of line, for the other ends of a word.
+  if (c <= '/' && wordEndsAt(p, limit)) return CommandResult();
+  // The command words are tested out of line (wordEndsAt, blanksFrom): a
+  // line has few of them, and the flash is better spent on the fields.
   if (c == 'P' && limit - p >= 4 && p[1] == 'L' && p[2] == 'A' && p[3] == 'N' &&
-      (blankAt(p + 4, limit) || wordEndsAt(p + 4, limit))) {
+      wordEndsAt(p + 4, limit)) {
     p = blanksFrom(p + 4, limit);
     c = at(p, limit);
-    if (c <= '/' && textEndsAt(p, limit)) return CommandResult();
+    if (c <= '/' && wordEndsAt(p, limit)) return CommandResult();
   }
   pc.commandColumn = static_cast<uint16_t>(p - s + 1);
   const CommandResult unknown{Refusal::UnknownCommand, 0, pc.commandColumn};
   const char group = c;
   ++p;
-  if (!blankAt(p, limit) && !wordEndsAt(p, limit)) {
+  if (!wordEndsAt(p, limit)) {
     // A longer word: a names line, or no command.
     const char* const word = p - 1;
     while (!wordEndsAt(p, limit)) ++p;
@@ -257,9 +257,9 @@ __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, P
   }
   p = blanksFrom(p, limit);
   const char letter = at(p, limit);
-  if (letter <= '/' && textEndsAt(p, limit)) return unknown;
+  if (letter <= '/' && wordEndsAt(p, limit)) return unknown;
   ++p;
-  if (!blankAt(p, limit) && !wordEndsAt(p, limit)) return unknown;
+  if (!wordEndsAt(p, limit)) return unknown;
   const char* spec;
   Kind kind = Kind::Action;
   if (group == 'A')
