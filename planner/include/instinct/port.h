@@ -63,7 +63,6 @@ using EepromMem = RamMem;
 #define INSTINCT_FLASH PROGMEM
 namespace instinct {
 inline uint8_t flashByte(const void* p) { return pgm_read_byte(p); }
-inline uint16_t flashWord(const void* p) { return pgm_read_word(p); }
 // A pointer held in a flash table (16 bits on AVR).
 inline const void* flashPointer(const void* p) { return reinterpret_cast<const void*>(pgm_read_word(p)); }
 }  // namespace instinct
@@ -71,7 +70,6 @@ inline const void* flashPointer(const void* p) { return reinterpret_cast<const v
 #define INSTINCT_FLASH
 namespace instinct {
 inline uint8_t flashByte(const void* p) { return *static_cast<const uint8_t*>(p); }
-inline uint16_t flashWord(const void* p) { return *static_cast<const uint16_t*>(p); }
 inline const void* flashPointer(const void* p) { return *static_cast<const void* const*>(p); }
 }  // namespace instinct
 #endif
