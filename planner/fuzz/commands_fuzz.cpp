@@ -2,9 +2,11 @@
 // streams, one line at a time, on a RAM planner.
 //
 // Input: the command lines, after an optional mode byte (fuzz_support.h;
-// bit 0: 16-bit IDs; bits 1-3: the buffer size, 7 by default). Invariants: a refused command changes nothing, not a
-// byte of the plan buffer nor of the planner; a plan that checks well formed
-// runs (under ASan and UBSan) without touching memory outside its buffer.
+// bit 0: 16-bit IDs; bits 1-3: the buffer size, 7 by default). Invariants: a
+// refused command changes nothing: not a byte of the planner, nor of its
+// buffer but the kinds' free records (runCommand parses an `A` command into
+// the next one before accepting it); a plan that checks well formed runs
+// (under ASan and UBSan) without touching memory outside its buffer.
 #include <algorithm>
 #include <cstring>
 #include <memory>
@@ -41,7 +43,21 @@ void runStream(uint8_t mode, const std::vector<std::string>& lines) {
     std::memcpy(beforeObject.data(), static_cast<const void*>(&planner), sizeof planner);
     const CommandResult r = runCommand(planner, line.data(), line.size(), &out);
     if (!r.ok()) {
-      INSTINCT_FUZZ_EXPECT(std::equal(before.begin(), before.end(), buffer.get()), "a refused command changed the plan buffer");
+      // The kinds' free records (past each count) hold nothing: runCommand
+      // parses an `A` command into the next one before it is accepted.
+      std::vector<bool> free(size, false);
+      for (uint8_t k = 0; k < kKinds; ++k) {
+        const size_t rs = RecordSize<Id>::at(static_cast<Kind>(k));
+        const uint8_t* b = planner.view().base[k];
+        if (!b) continue;
+        for (size_t at = (b - buffer.get()) + planner.counts().n[k] * rs,
+                    end = (b - buffer.get()) + planner.capacity().n[k] * rs;
+             at < end && at < size; ++at)
+          free[at] = true;
+      }
+      bool same = true;
+      for (size_t at = 0; at < size; ++at) same = same && (free[at] || before[at] == buffer.get()[at]);
+      INSTINCT_FUZZ_EXPECT(same, "a refused command changed the plan buffer outside its free records");
       INSTINCT_FUZZ_EXPECT(std::memcmp(beforeObject.data(), static_cast<const void*>(&planner), sizeof planner) == 0,
                            "a refused command changed the planner");
       INSTINCT_FUZZ_EXPECT(r.column <= line.size() + 1, "a refusal's column is past the end of the line");
