@@ -45,18 +45,21 @@ void runStream(uint8_t mode, const std::vector<std::string>& lines) {
     if (!r.ok()) {
       // The kinds' free records (past each count) hold nothing: runCommand
       // parses an `A` command into the next one before it is accepted.
-      std::vector<bool> free(size, false);
+      std::vector<std::pair<size_t, size_t>> free;
       for (uint8_t k = 0; k < kKinds; ++k) {
         const size_t rs = RecordSize<Id>::at(static_cast<Kind>(k));
         const uint8_t* b = planner.view().base[k];
-        if (!b) continue;
-        for (size_t at = (b - buffer.get()) + planner.counts().n[k] * rs,
-                    end = (b - buffer.get()) + planner.capacity().n[k] * rs;
-             at < end && at < size; ++at)
-          free[at] = true;
+        if (b) free.push_back({(b - buffer.get()) + planner.counts().n[k] * rs, (b - buffer.get()) + planner.capacity().n[k] * rs});
       }
+      std::sort(free.begin(), free.end());
       bool same = true;
-      for (size_t at = 0; at < size; ++at) same = same && (free[at] || before[at] == buffer.get()[at]);
+      size_t at = 0;
+      for (const auto& [from, to] : free) {
+        const size_t upTo = std::min(from, size);
+        if (upTo > at) same = same && std::equal(before.begin() + at, before.begin() + upTo, buffer.get() + at);
+        at = std::max(at, std::min(to, size));
+      }
+      same = same && std::equal(before.begin() + at, before.end(), buffer.get() + at);
       INSTINCT_FUZZ_EXPECT(same, "a refused command changed the plan buffer outside its free records");
       INSTINCT_FUZZ_EXPECT(std::memcmp(beforeObject.data(), static_cast<const void*>(&planner), sizeof planner) == 0,
                            "a refused command changed the planner");
