@@ -33,4 +33,20 @@ uint32_t crc32Of(const uint8_t* p, size_t n) {
   return crc32Final(crc);
 }
 
+// A CRC as the image and the store keep it: four bytes, little-endian, at p.
+template <class Mem>
+uint32_t storedCrc32(const uint8_t* p) {
+  uint32_t crc = 0;
+  for (uint8_t i = 4; i--;) crc = crc << 8 | Mem::u8(p + i);
+  return crc;
+}
+inline void storeCrc32(uint8_t* p, uint32_t crc) {
+  for (uint8_t i = 0; i < 4; ++i) p[i] = static_cast<uint8_t>(crc >> (8 * i));
+}
+// Whether the n bytes at p are followed by their CRC.
+template <class Mem>
+bool crc32Follows(const uint8_t* p, size_t n) {
+  return crc32Of<Mem>(p, n) == storedCrc32<Mem>(p + n);
+}
+
 }  // namespace instinct

@@ -30,8 +30,7 @@ size_t imageBytes(const Counts<Id>& c) {
 // Writes the CRC of the first n - kImageCrcBytes bytes of an image of n
 // bytes into its last four.
 inline void sealImageBytes(uint8_t* image, size_t n) {
-  const uint32_t crc = crc32Of<RamMem>(image, n - kImageCrcBytes);
-  for (uint8_t i = 0; i < 4; ++i) image[n - kImageCrcBytes + i] = static_cast<uint8_t>(crc >> (8 * i));
+  storeCrc32(image + n - kImageCrcBytes, crc32Of<RamMem>(image, n - kImageCrcBytes));
 }
 
 // Writes the image of a well-formed plan. Returns the bytes written, 0 when
@@ -128,12 +127,11 @@ class ImagePlanner {
   // the nesting levels (see Planner::nestingLevels), 0 when refused.
   static Id checkImage(const uint8_t* image, size_t size, const ProblemSink& problems = ProblemSink()) {
     View v;
-    if (!viewOf(image, size, v) || crc32Of<Mem>(image, imageBytes(v.count) - kImageCrcBytes) != storedCrc(image, v.count) ||
-        !structureOk(v)) {
+    if (!viewOf(image, size, v)) {
       problems(Problem{ProblemCode::BadImage, Kind::Drive, 0, 0, 0});
       return 0;
     }
-    return levelsOk(v, problems);
+    return checkView(image, v, problems);
   }
 
   // Runs `image` (size bytes in Mem's space) with runtime state in rtBuffer.
@@ -143,14 +141,13 @@ class ImagePlanner {
   // running image's own).
   bool attach(const uint8_t* image, size_t size, uint8_t* rtBuffer, size_t rtSize,
               const ProblemSink& problems = ProblemSink()) {
-    Counts<Id> c;
-    if (!imageCounts(image, size, c) || runtimeBytes(c) > rtSize) {
+    View v;
+    if (!viewOf(image, size, v) || runtimeBytes(v.count) > rtSize) {
       problems(Problem{ProblemCode::BadImage, Kind::Drive, 0, 0, 0});
       return false;
     }
-    if (!checkImage(image, size, problems)) return false;
-    View v;
-    viewOf(image, size, v);
+    if (!checkView(image, v, problems)) return false;
+    const Counts<Id>& c = v.count;
     // rtBuffer: the linked state (aligned for Id), then counters and flags.
     Runtime<Id> rt;
     rt.carveLinked(c, rtBuffer);
@@ -213,11 +210,14 @@ class ImagePlanner {
     v.first = at;
     return true;
   }
-  static uint32_t storedCrc(const uint8_t* image, const Counts<Id>& c) {
-    const uint8_t* p = image + imageBytes(c) - kImageCrcBytes;
-    uint32_t crc = 0;
-    for (uint8_t i = 4; i--;) crc = crc << 8 | Mem::u8(p + i);
-    return crc;
+
+  // checkImage() past the header: the CRC, the structure, the levels.
+  static Id checkView(const uint8_t* image, const View& v, const ProblemSink& problems) {
+    if (!crc32Follows<Mem>(image, imageBytes(v.count) - kImageCrcBytes) || !structureOk(v)) {
+      problems(Problem{ProblemCode::BadImage, Kind::Drive, 0, 0, 0});
+      return 0;
+    }
+    return levelsOk(v, problems);
   }
 
   // The levels after the firsts prove the plan acyclic when every node's is

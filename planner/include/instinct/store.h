@@ -50,7 +50,7 @@ class PlanStore {
     for (uint8_t i = 0; i < kSlotRecordBytes; ++i) erased = erased && Mem::u8(s + i) == 0xFF;
     if (erased) return false;
     const uint16_t n = length(slot);
-    if (Mem::u8(s) != kSlotMagic0 || Mem::u8(s + 1) != kSlotMagic1 || recordCrc(s) != storedRecordCrc(s) ||
+    if (Mem::u8(s) != kSlotMagic0 || Mem::u8(s + 1) != kSlotMagic1 || !crc32Follows<Mem>(s, 6) ||
         n > capacity() || !Image::checkImage(image(slot), n)) {
       problems(Problem{ProblemCode::BadImage, Kind::Drive, 0, 0, slot});
       return false;
@@ -93,8 +93,7 @@ class PlanStore {
     uint8_t r[kSlotRecordBytes] = {kSlotMagic0, kSlotMagic1, static_cast<uint8_t>(nextSequence_),
                                    static_cast<uint8_t>(nextSequence_ >> 8), static_cast<uint8_t>(uploadBytes_),
                                    static_cast<uint8_t>(uploadBytes_ >> 8)};
-    const uint32_t crc = crc32Of<RamMem>(r, 6);
-    for (uint8_t i = 0; i < 4; ++i) r[6 + i] = static_cast<uint8_t>(crc >> (8 * i));
+    storeCrc32(r + 6, crc32Of<RamMem>(r, 6));
     uint8_t* s = slotAt(target_);
     for (uint8_t i = 1; i < kSlotRecordBytes; ++i) storage_.write(s + i, r[i]);
     storage_.write(s, r[0]);  // last: the record is valid from this byte on
@@ -111,12 +110,6 @@ class PlanStore {
   uint16_t uploadBytes_ = 0;
 
   uint8_t* slotAt(uint8_t slot) const { return base_ + (slot ? slotBytes_ : 0); }
-  static uint32_t recordCrc(const uint8_t* s) { return crc32Of<Mem>(s, 6); }
-  static uint32_t storedRecordCrc(const uint8_t* s) {
-    uint32_t crc = 0;
-    for (uint8_t i = 4; i--;) crc = crc << 8 | Mem::u8(s + 6 + i);
-    return crc;
-  }
 };
 
 }  // namespace instinct
