@@ -30,10 +30,12 @@ add_executable(instinct
   src/commands/check.cpp
   src/commands/check_target.cpp
   src/commands/check_explore.cpp
-  src/commands/dia.cpp)
+  src/commands/dia.cpp
+  src/commands/world.cpp)
+add_subdirectory(world)  # the Robot World library (instinct world)
 # instinct_model (model/) is defined after this folder; CMake resolves the
 # name when it generates the build.
-target_link_libraries(instinct PRIVATE instinct_host instinct_model instinct_explore CLI11::CLI11)
+target_link_libraries(instinct PRIVATE instinct_host instinct_model instinct_explore instinct_world CLI11::CLI11)
 instinct_warnings(instinct)
 
 # instinct bench: JSON output, and the simavr harness of the bench firmware

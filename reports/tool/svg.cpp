@@ -207,8 +207,12 @@ std::string logLogChartSvg(const LogLogChart& c) {
   // Whole decades, one at least.
   const double lx0 = std::floor(std::log10(x0)), lx1 = std::max(lx0 + 1, std::ceil(std::log10(x1)));
   const double ly0 = std::floor(std::log10(y0)), ly1 = std::max(ly0 + 1, std::ceil(std::log10(y1)));
+  const std::vector<double> linear = c.logY ? std::vector<double>() : niceTicks(y1);
   auto px = [&](double x) { return a.left + (std::log10(x) - lx0) / (lx1 - lx0) * a.width(); };
-  auto py = [&](double y) { return a.bottom - (std::log10(y) - ly0) / (ly1 - ly0) * a.height(); };
+  auto py = [&](double y) {
+    return c.logY ? a.bottom - (std::log10(y) - ly0) / (ly1 - ly0) * a.height()
+                  : a.bottom - y / linear.back() * a.height();
+  };
   for (double d = lx0; d <= lx1; ++d) {
     const double v = std::pow(10, d);
     s.line(px(v), a.top, px(v), a.bottom, "#ccc");
@@ -220,7 +224,11 @@ std::string logLogChartSvg(const LogLogChart& c) {
         s.line(px(m * v), a.bottom, px(m * v), a.bottom + 3, "#333");
       }
   }
-  for (double d = ly0; d <= ly1; ++d) {
+  for (double t : linear) {
+    s.line(a.left, py(t), a.right, py(t), "#ddd");
+    s.text(a.left - 8, py(t) + 4, fmtShort(t), "end");
+  }
+  for (double d = ly0; c.logY && d <= ly1; ++d) {
     const double v = std::pow(10, d);
     s.line(a.left, py(v), a.right, py(v), "#ccc");
     s.line(a.left - 5, py(v), a.left, py(v), "#333");

@@ -1,5 +1,5 @@
 // Hand-written SVG charts for REPORT.md: grouped bars on a linear axis, and
-// lines on log-log axes. Axes, ticks, labels and a legend; nothing else.
+// lines on log-log (or log-x, linear-y) axes. Axes, ticks, labels and a legend; nothing else.
 #pragma once
 #include <string>
 #include <vector>
@@ -36,6 +36,7 @@ struct LineSeries {
 struct LogLogChart {
   std::string title, xLabel, yLabel;
   std::vector<LineSeries> series;
+  bool logY = true;  // false: a linear y axis from 0 (log x only)
 };
 
 std::string barChartSvg(const BarChart& c);
