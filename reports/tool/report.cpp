@@ -4,6 +4,7 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -911,6 +912,27 @@ std::string markdown(Context& c, double seconds) {
          << f["message"].get<std::string>() << "\n";
     }
     md << "\n";
+  }
+
+  // The Robot World experiment, which .ci/main runs just before this
+  // report (`instinct world experiment`): a link and its rows outside the
+  // tolerance.
+  std::ifstream world(c.o.out + "/robotworld.md");
+  if (world) {
+    md << "## Robot World\n\n"
+       << "A thousand planners in one world (`instinct world`, `../shared/WORLD.md`): the recorded experiment "
+          "against ours in [robotworld.md](robotworld.md).\n\n"
+       << "![moving per 1000](robotworld-moving.svg)\n![ticks per mating](robotworld-ticks-per-mating.svg)\n\n"
+       << "Rows outside the tolerance (N ≥ 3):\n\n";
+    bool in = false, any = false;
+    for (std::string line; std::getline(world, line);) {
+      if (line.rfind("## ", 0) == 0) in = line == "## Outside the tolerance";
+      else if (in && line.rfind("- ", 0) == 0) {
+        md << line << "\n";
+        any = true;
+      }
+    }
+    md << (any ? "\n" : "none.\n\n");
   }
 
   // Plans and scenarios.

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "instinct/world/snapshot.h"
 #include "format.h"  // reports/tool: numbers and charts as the main report draws them
 #include "svg.h"
 
@@ -65,7 +66,7 @@ double maxOf(const std::vector<Figures>& f, double Figures::*field) {
 
 // "mean (min–max)", whole numbers as the GUI showed them.
 std::string spread(const std::vector<Figures>& f, double Figures::*field) {
-  if (f.empty()) return "";
+  if (f.empty() || maxOf(f, field) == 0) return "—";  // no mating: the GUI showed 0
   std::string s = report::fmtNum(mean(f, field));
   if (f.size() > 1) s += " (" + report::fmtNum(minOf(f, field)) + "–" + report::fmtNum(maxOf(f, field)) + ")";
   return s;
@@ -132,7 +133,7 @@ std::string reportText(const std::vector<ExperimentRow>& rows, const ExperimentO
   std::ostringstream m;
   m << "# The Instinct Robot World: recorded against ours\n\n"
     << "Written by `" << o.command << "` (" << o.seeds.size() << " seed" << (o.seeds.size() == 1 ? "" : "s")
-    << " per row, ticks ×" << o.scale << " of the full setting, " << o.jobs << " job" << (o.jobs == 1 ? "" : "s")
+    << " per row, T = the WORLD §16.2 horizons ×" << o.scale << ", " << o.jobs << " job" << (o.jobs == 1 ? "" : "s")
     << ", " << report::fmtNum(seconds) << " s). "
     << "The world is `../shared/WORLD.md` on the planner core (`cli/world/`); the recorded figures are "
        "`robotworld/recorded.csv`, each a single GUI reading after an unrecorded number of ticks. Ours are the "
@@ -165,11 +166,50 @@ std::string reportText(const std::vector<ExperimentRow>& rows, const ExperimentO
         if (std::abs(c.moving) > 0.05) w << " moving " << pct(c.moving);
         if (std::abs(c.ticksPerMating) > 0.10) w << " ticks/mating " << pct(c.ticksPerMating);
         if (std::abs(c.intervened) > 0.15) w << " intervened " << pct(c.intervened);
+        // Whether the recorded reading is one our single runs also give.
+        auto inRange = [&](double rec, double Figures::*field, const char* what) {
+          if (rec < 0) return;
+          const bool inside = rec >= minOf(r.ours, field) && rec <= maxOf(r.ours, field);
+          w << "; the recorded " << what << " " << report::fmtNum(rec) << (inside ? " lies inside" : " lies outside")
+            << " the range of our " << r.ours.size() << " runs (" << report::fmtNum(minOf(r.ours, field)) << "–"
+            << report::fmtNum(maxOf(r.ours, field)) << ")";
+        };
+        if (std::abs(c.moving) > 0.05) inRange(r.recorded.moving, &Figures::movingPer1000, "moving");
+        if (std::abs(c.ticksPerMating) > 0.10) inRange(r.recorded.ticksPerMating, &Figures::ticksPerMating, "ticks/mating");
+        if (std::abs(c.intervened) > 0.15) inRange(r.recorded.intervened, &Figures::monitorIntervened, "intervened");
         outside.push_back(w.str());
       }
     }
     m << "\n";
   }
+  bool sweepHeader = false;
+  for (const ExperimentRow& r : rows) {
+    if (r.sweepLow.empty()) continue;
+    if (!sweepHeader) {
+      m << "## The reading tick (WORLD §14.2)\n\n"
+        << "With the monitor and many robots the figures move in waves; the lowest and highest value each "
+           "figure took at any tick from "
+        << report::fmtNum(static_cast<double>(kSweepFrom)) << " to T, over all seeds, against the recorded one:\n\n"
+        << "| N | moving: recorded | readings | ticks/mating: recorded | readings | intervened: recorded | readings |\n"
+        << "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+      sweepHeader = true;
+    }
+    auto range = [&](double rec, double Figures::*f) {
+      const double lo = minOf(r.sweepLow, f), hi = maxOf(r.sweepHigh, f);
+      return report::fmtNum(lo) + "–" + report::fmtNum(hi) + (rec >= lo && rec <= hi ? " (contains it)" : " (does not)");
+    };
+    m << "| " << r.recorded.robots << " | " << recordedText(r.recorded.moving) << " | "
+      << range(r.recorded.moving, &Figures::movingPer1000) << " | " << recordedText(r.recorded.ticksPerMating) << " | "
+      << range(r.recorded.ticksPerMating, &Figures::ticksPerMating) << " | " << recordedText(r.recorded.intervened)
+      << " | " << range(r.recorded.intervened, &Figures::monitorIntervened) << " |\n";
+  }
+  if (sweepHeader) m << "\n";
+  m << "## The world after " << report::fmtNum(static_cast<double>(kSnapshotTicks)) << " ticks\n\n"
+    << "![snapshot](robotworld-snapshot.svg)\n\n"
+    << kSnapshotRobots << " robots with the monitor plan, seed " << (o.seeds.empty() ? 1 : o.seeds.front())
+    << " (`instinct world --robots " << kSnapshotRobots << " --ticks " << kSnapshotTicks << " --seed "
+    << (o.seeds.empty() ? 1 : o.seeds.front()) << " --snapshot FILE.svg`): walls grey, each robot coloured by "
+       "the drive its planner is running, a red ring where the monitor has halved its Mate priority ('!').\n\n";
   m << "## Outside the tolerance\n\n";
   if (outside.empty()) m << "None of the rows with N ≥ 3.\n\n";
   for (const std::string& s : outside) m << "- " << s << "\n";
@@ -179,11 +219,12 @@ std::string reportText(const std::vector<ExperimentRow>& rows, const ExperimentO
        "single reading of ticks per mating lies anywhere from about 2,000 to 20,000), so the N = 1 and N = 2 rows "
        "are single draws from a wide spread. With the monitor and many robots the population mates, is stopped "
        "and explores in waves 1,500–2,000 ticks apart (§14.2), so the cumulative figures depend by several per "
-       "cent on the tick at which they are read; the recorded readings for N ≥ 500 lie inside the range that "
-       "readings between ticks 5,000 and 10,000 give. The single robot with the monitor plan (recorded moving 820) "
+       "cent on the tick at which they are read; the table of reading ticks above shows whether the recorded "
+       "readings for N ≥ 500 lie inside the range that readings from tick 5,000 on give. The single robot with the monitor plan (recorded moving 820) "
        "cannot be reproduced: the monitor never acts with one robot (no mating is ever recorded), so that row "
        "equals the one without the monitor (recorded 940).\n\n"
-       "The full setting: `instinct world experiment --seeds 1,2,3 --scale 1` (README, \"Robot World\").\n";
+       "The main job (`.ci/main`) runs `instinct world experiment --seeds 1,2,3` (about 12 s on 2 cores); the "
+       "full setting is `instinct world experiment --seeds 1,2,3,4,5,6,7,8,9,10` (README, \"Robot World\").\n";
   return m.str();
 }
 
@@ -251,6 +292,10 @@ int runExperiment(const Plans& robotOnly, const Plans& withMonitor, const Experi
       row.recorded = r;
       row.ticks = experimentTicks(r.robots, o.scale);
       row.ours.resize(o.seeds.size());
+      if (r.monitor && r.robots >= 500 && row.ticks > kSweepFrom) {
+        row.sweepLow.resize(o.seeds.size());
+        row.sweepHigh.resize(o.seeds.size());
+      }
       rows.push_back(row);
     }
   // Every (row, seed) is a world of its own; the biggest first, so that the
@@ -271,9 +316,25 @@ int runExperiment(const Plans& robotOnly, const Plans& withMonitor, const Experi
   auto worker = [&] {
     for (size_t j; (j = next++) < jobs.size();) {
       ExperimentRow& row = rows[jobs[j].row];
-      World w(row.recorded.monitor ? withMonitor : robotOnly, row.recorded.robots, o.seeds[jobs[j].seed]);
-      w.run(row.ticks);
-      row.ours[jobs[j].seed] = w.figures();
+      const size_t seed = jobs[j].seed;
+      World w(row.recorded.monitor ? withMonitor : robotOnly, row.recorded.robots, o.seeds[seed]);
+      if (row.sweepLow.empty()) {
+        w.run(row.ticks);
+      } else {
+        // Every reading the GUI could have shown from kSweepFrom on.
+        w.run(std::min(row.ticks, kSweepFrom - 1));
+        Figures& lo = row.sweepLow[seed];
+        Figures& hi = row.sweepHigh[seed];
+        for (bool first = true; w.ticks() < row.ticks; first = false) {
+          w.tick();
+          const Figures f = w.figures();
+          for (double Figures::*m : {&Figures::movingPer1000, &Figures::ticksPerMating, &Figures::monitorIntervened}) {
+            lo.*m = first ? f.*m : std::min(lo.*m, f.*m);
+            hi.*m = first ? f.*m : std::max(hi.*m, f.*m);
+          }
+        }
+      }
+      row.ours[seed] = w.figures();
       bar.step(++done);
     }
   };
@@ -286,6 +347,12 @@ int runExperiment(const Plans& robotOnly, const Plans& withMonitor, const Experi
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   writeCharts(rows, o.out);
+  {
+    // The picture the report shows: 200 robots after 5,000 ticks.
+    World w(withMonitor, kSnapshotRobots, o.seeds.empty() ? 1 : o.seeds.front());
+    w.run(kSnapshotTicks);
+    writeSnapshot(w, (std::filesystem::path(o.out) / "robotworld-snapshot.svg").string(), o.seeds.empty() ? 1 : o.seeds.front());
+  }
   const std::string md = reportText(rows, o, seconds);
   const std::string file = (std::filesystem::path(o.out) / "robotworld.md").string();
   std::ofstream(file) << md;

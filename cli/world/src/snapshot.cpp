@@ -1,6 +1,7 @@
 #include "instinct/world/snapshot.h"
 
 #include <fstream>
+#include <string>
 #include <map>
 #include <sstream>
 
@@ -16,16 +17,16 @@ const char* colour(Activity a) {
     case Activity::Mating: return "#e15759";     // Mate: stopped, mating or sleeping after it
     case Activity::Avoiding: return "#f28e2b";   // EmergencyAvoid: reversing and turning
     case Activity::Exploring: return "#4e79a7";  // Explore: wandering at speed 1
-    case Activity::Idle: return "#9c9c9c";       // no drive running after this cycle
+    case Activity::Idle: return "#9c9c9c";       // stopped, no drive running
   }
   return "#000";
 }
 const char* label(Activity a) {
   switch (a) {
-    case Activity::Mating: return "Mate";
-    case Activity::Avoiding: return "EmergencyAvoid";
-    case Activity::Exploring: return "Explore";
-    case Activity::Idle: return "no drive running";
+    case Activity::Mating: return "Mate (stopped: mating, sleeping)";
+    case Activity::Avoiding: return "EmergencyAvoid (reversing, turning)";
+    case Activity::Exploring: return "Explore (wandering)";
+    case Activity::Idle: return "stopped, no drive";
   }
   return "?";
 }
@@ -34,7 +35,10 @@ const char* label(Activity a) {
 
 Activity activityOf(const World& w, const Robot& r) {
   const Id running = r.planner->runtime().running;
-  if (!running) return Activity::Idle;
+  // No drive left running by the last cycle: Explore ends its drive every
+  // few ticks (a finished turn, CE4's releaser failing) and the robot drives
+  // on; a robot stopped then has just finished its mating's sleep.
+  if (!running) return r.s != 0 ? Activity::Exploring : Activity::Idle;
   const Id id = r.planner->view().idOf(Kind::Drive, static_cast<Id>(running - 1));
   auto it = w.plans().robot.names.elements.find(id);
   const std::string name = it == w.plans().robot.names.elements.end() ? "" : it->second;
@@ -97,7 +101,7 @@ std::string snapshotSvg(const World& w, uint64_t seed) {
   for (Activity a : {Activity::Exploring, Activity::Avoiding, Activity::Mating, Activity::Idle}) {
     o << "<circle cx=\"" << lx + 5 << "\" cy=\"" << ly - 4 << "\" r=\"5\" fill=\"" << colour(a) << "\"/>\n"
       << "<text x=\"" << lx + 14 << "\" y=\"" << ly << "\">" << label(a) << " (" << counts[a] << ")</text>\n";
-    lx += 190;
+    lx += 40 + 6.2 * (std::string(label(a)).size() + 5);
   }
   o << "<circle cx=\"13\" cy=\"" << ly + 20 << "\" r=\"5\" fill=\"white\" stroke=\"#d00\" stroke-width=\"2\"/>\n"
     << "<text x=\"22\" y=\"" << ly + 24 << "\">monitor intervened: '!', its Mate drive's priority halved (" << marked

@@ -37,7 +37,14 @@ struct ExperimentRow {
   RecordedRow recorded;
   uint64_t ticks = 0;
   std::vector<Figures> ours;  // one per seed
+  // With the monitor and N >= 500 (WORLD §14.2): the lowest and highest
+  // reading of each figure at any tick from kSweepFrom on, per seed.
+  std::vector<Figures> sweepLow, sweepHigh;
 };
+constexpr uint64_t kSweepFrom = 5000;
+// The report's snapshot (with the monitor, the first seed).
+constexpr uint32_t kSnapshotRobots = 200;
+constexpr uint64_t kSnapshotTicks = 5000;
 
 // Runs every row, each seed a world of its own (in parallel up to `jobs`,
 // the results independent of it), and writes the report. 0 on success.

@@ -7,7 +7,8 @@
 
 namespace instinct::world {
 
-// What a robot's planner is doing, from its RUNNING drive.
+// What a robot's planner is doing, from its RUNNING drive (or, with none,
+// whether it is moving).
 enum class Activity { Mating, Avoiding, Exploring, Idle };
 Activity activityOf(const World& w, const Robot& r);
 
