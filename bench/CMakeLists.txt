@@ -33,6 +33,12 @@ endif()
 # Its smoke test compares the benchmark tables' traces with `instinct run`.
 add_dependencies(instinct_bench instinct)
 
+# The Robot World: ticks and plan cycles per second for 10 to 10,000 robots.
+add_executable(instinct_world_bench world_bench.cpp)
+target_link_libraries(instinct_world_bench PRIVATE instinct_world benchmark::benchmark)
+target_compile_definitions(instinct_world_bench PRIVATE INSTINCT_BENCH_WORLD_PLANS="${INSTINCT_SHARED_PLANS}/robotworld")
+instinct_warnings(instinct_world_bench)
+
 if(BUILD_TESTING)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)
