@@ -214,6 +214,23 @@ std::string reportText(const std::vector<ExperimentRow>& rows, const ExperimentO
   if (outside.empty()) m << "None of the rows with N ≥ 3.\n\n";
   for (const std::string& s : outside) m << "- " << s << "\n";
   if (!outside.empty()) m << "\n";
+  {
+    // The moving fraction's small bias, row by row (N >= 3).
+    int above = 0, compared = 0;
+    double sum = 0;
+    for (const ExperimentRow& r : rows) {
+      const double d = checkRow(r).moving;
+      if (r.recorded.robots < 3 || std::isnan(d)) continue;
+      ++compared;
+      above += d > 0;
+      sum += d;
+    }
+    if (compared)
+      m << "Our moving fraction is above the recorded one in " << above << " of " << compared
+        << " rows with N ≥ 3 (by " << pct(sum / compared)
+        << " on average): the small bias WORLD §16.2 reports, unexplained, for a faithful prototype of the world "
+           "(0–3 % higher at every N).\n\n";
+  }
   m << "Why rows differ (WORLD §14, §16.2): every recorded figure is one reading of one time-seeded run after an "
        "unrecorded number of ticks. With few robots the figures vary widely between runs (§14.1: with 2 robots a "
        "single reading of ticks per mating lies anywhere from about 2,000 to 20,000), so the N = 1 and N = 2 rows "

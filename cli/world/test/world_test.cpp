@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -370,4 +371,26 @@ TEST(WorldCli, JsonFigures) {
   for (const char* key : {"\"robots\": 20", "\"ticks\": 500", "\"seed\": 4", "\"moving_per_1000\"", "\"ticks_per_mating\"",
                           "\"monitor_intervened\""})
     EXPECT_NE(out.find(key), std::string::npos) << key << " in " << out;
+}
+
+TEST(WorldCli, ExperimentWritesTheReport) {
+  if (!plans(true) || !fs::exists(kDir + "/recorded.csv")) GTEST_SKIP() << "the Robot World plans are absent";
+  const fs::path out = fs::temp_directory_path() / "instinct_world_experiment_test";
+  fs::remove_all(out);
+  // Two rows' robot counts, one seed, short horizons: the whole path, quickly.
+  const std::string cmd = std::string(INSTINCT_EXE) + " world experiment --robots 10,1000 --seeds 1 --scale 0.05 --no-progress --out " +
+                          out.string() + " 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out / "robotworld.md");
+  std::stringstream md;
+  md << in.rdbuf();
+  const std::string text = md.str();
+  EXPECT_NE(text.find("## No Monitor Plan"), std::string::npos);
+  EXPECT_NE(text.find("## With Monitor Plan"), std::string::npos);
+  EXPECT_NE(text.find("| 10 | 5,000 | 680 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| 1000 | 500 | 720 |"), std::string::npos) << text;
+  EXPECT_EQ(text.find("| 5 |"), std::string::npos);  // rows not asked for are left out
+  for (const char* f : {"robotworld-moving.svg", "robotworld-ticks-per-mating.svg", "robotworld-snapshot.svg"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  fs::remove_all(out);
 }
