@@ -61,6 +61,11 @@ int runWorld(const WorldOptions& o) {
   std::vector<std::unique_ptr<std::ofstream>> logs;
   std::vector<std::unique_ptr<world::LogTracer>> tracers;
   if (!o.logDir.empty()) {
+    // One open file per robot; the GUI itself held at most 1,000 robots.
+    if (w.size() > 1000) {
+      std::cerr << "instinct world: --log takes at most 1000 robots (one open log file each)\n";
+      return 2;
+    }
     std::error_code ec;
     fs::create_directories(o.logDir, ec);
     for (uint32_t i = 0; i < w.size(); ++i) {
