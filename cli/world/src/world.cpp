@@ -41,6 +41,18 @@ const WallMap& walls() {
 // The core's status with the world's data bits above it (§7).
 Status withData(Status s, unsigned data) { return static_cast<Status>(s | (data << 2)); }
 
+// Sleep(v) and MonitorSleep(v) (§7.6, §9.2) on their own counter: a fresh
+// call sleeps v - 1 more calls, each poll one, then SUCCESS.
+Status sleepStep(int& remaining, int v, bool check) {
+  if (!check) {
+    remaining = std::max(v - 1, 0);
+    return remaining ? IN_PROGRESS : SUCCESS;
+  }
+  if (remaining == 0) return SUCCESS;
+  --remaining;
+  return IN_PROGRESS;
+}
+
 }  // namespace
 
 bool isWall(int x, int y) {
@@ -321,15 +333,8 @@ Status World::robotAction(Robot& r, uint16_t id, int16_t v, bool check) {
       if (!check) {
         r.moveInProgress = r.turnInProgress = false;
         r.s = 0;
-        r.sleepRemaining = std::max(v - 1, 0);
-        st = r.sleepRemaining ? IN_PROGRESS : SUCCESS;
-      } else if (r.sleepRemaining == 0) {
-        st = SUCCESS;
-      } else {
-        --r.sleepRemaining;
-        st = IN_PROGRESS;
       }
-      st = withData(st, 5);
+      st = withData(sleepStep(r.sleepRemaining, v, check), 5);
       break;
     case 6: st = FAIL; break;
     case 7: st = SUCCESS; break;
@@ -376,19 +381,7 @@ Status World::monitorAction(Robot& r, uint16_t id, int16_t v, bool check) {
       r.ch = r.storedChar;
       for (uint32_t& s : r.intervals) s = kEmptyInterval;
       return withData(SUCCESS, 2);
-    case 3: {  // MonitorSleep: Sleep without touching the robot
-      Status st;
-      if (!check) {
-        r.monitorSleep = std::max(v - 1, 0);
-        st = r.monitorSleep ? IN_PROGRESS : SUCCESS;
-      } else if (r.monitorSleep == 0) {
-        st = SUCCESS;
-      } else {
-        --r.monitorSleep;
-        st = IN_PROGRESS;
-      }
-      return withData(st, 3);
-    }
+    case 3: return withData(sleepStep(r.monitorSleep, v, check), 3);  // MonitorSleep: the robot keeps moving
     default: return FAIL;
   }
 }

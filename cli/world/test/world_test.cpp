@@ -241,13 +241,21 @@ TEST(WorldRun, MonitorSlowsMating) {
   }
 }
 
-TEST(WorldReplay, OriginalLogsEveryEvent) {
-  NEED_PLANS(true);
+// The original's logs as runs; empty when the corpus is absent.
+std::vector<LoggedRun> originalRuns() {
   const std::vector<std::string> files = defaultLogFiles();
-  if (files.size() != 6) GTEST_SKIP() << "the original's logs are absent; skipping this test";
   std::vector<LoggedRun> runs;
   std::string error;
-  ASSERT_TRUE(readLoggedRuns(files, runs, error)) << error;
+  if (files.size() == 6) {
+    EXPECT_TRUE(readLoggedRuns(files, runs, error)) << error;
+  }
+  return runs;
+}
+
+TEST(WorldReplay, OriginalLogsEveryEvent) {
+  NEED_PLANS(true);
+  const std::vector<LoggedRun> runs = originalRuns();
+  if (runs.empty()) GTEST_SKIP() << "the original's logs are absent; skipping this test";
   ASSERT_EQ(runs.size(), 4u);
   const uint64_t ticks[4] = {57, 59, 18, 25};
   const size_t robots[4] = {6, 6, 1, 6};
@@ -266,11 +274,8 @@ TEST(WorldReplay, OriginalLogsEveryEvent) {
 
 TEST(WorldReplay, ADifferentWorldIsCaught) {
   NEED_PLANS(true);
-  const std::vector<std::string> files = defaultLogFiles();
-  if (files.size() != 6) GTEST_SKIP() << "the original's logs are absent; skipping this test";
-  std::vector<LoggedRun> runs;
-  std::string error;
-  ASSERT_TRUE(readLoggedRuns(files, runs, error));
+  const std::vector<LoggedRun> runs = originalRuns();
+  if (runs.size() != 4) GTEST_SKIP() << "the original's logs are absent; skipping this test";
   // One logged event changed: the replay must stop there.
   LoggedRun run = runs[2];
   run.robots[0][100] += "7";
