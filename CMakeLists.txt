@@ -1,5 +1,11 @@
 cmake_minimum_required(VERSION 3.20)
-project(instinct VERSION 0.1.0 LANGUAGES C CXX)
+project(instinct VERSION 1.0.0
+        DESCRIPTION "The Instinct reactive planner: a freestanding C++14 core for robots and game agents, and its tools"
+        HOMEPAGE_URL "https://github.com/rwortham/Instinct-Planner"
+        LANGUAGES C CXX)
+# The version above is the only one: instinct --version, instinct/version.h,
+# the CMake package, the pkg-config file, the .deb and the Arduino and
+# PlatformIO libraries all take it from here.
 
 # The core (planner/) is freestanding C++14; everything on the host is C++17.
 set(CMAKE_CXX_STANDARD 17)
@@ -18,6 +24,7 @@ option(INSTINCT_BENCH "Build the host benchmarks (bench/; skipped without Google
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(InstinctWarnings)
 include(CTest)
+include(GNUInstallDirs)  # before planner/, whose target names its install include dir
 
 # The read-only corpus of real plans, beside the project (CI always has it).
 set(INSTINCT_SHARED_PLANS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/plans" CACHE PATH
@@ -59,6 +66,11 @@ if(INSTINCT_FIRMWARE)
                    "the AVR firmware and its tests are skipped")
   endif()
 endif()
+# After cli/: install rules, the CMake and pkg-config packages, CPack (.deb).
+add_subdirectory(packaging)
+# The Arduino / PlatformIO library, generated from planner/ (after cli/: its
+# flash example's plan image is written by a host tool).
+add_subdirectory(arduino)
 # After cli/ and firmware/: the report runs `instinct`, and the release
 # gate's tests need the firmware.
 add_subdirectory(reports)

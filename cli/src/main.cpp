@@ -3,9 +3,13 @@
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.h"
+#include "instinct/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"instinct — the Instinct reactive planner: run, inspect and check plans"};
+  // `instinct --version` alone is a complete command line: CLI11 answers it
+  // while parsing, before it asks for a subcommand.
+  app.set_version_flag("--version", "instinct " INSTINCT_VERSION_STRING);
   app.require_subcommand(1);
   instinct::cli::addRun(app);
   instinct::cli::addInfo(app);
