@@ -58,8 +58,19 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 # The tool's run-time dependencies from the libraries it links (Graphviz,
 # pugixml, zlib, and simavr and libelf when the AVR harness is in), as
-# dpkg-shlibdeps finds their packages: no list here to fall out of date.
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# dpkg-shlibdeps (dpkg-dev) finds their packages: no list here to fall out
+# of date. Without it, the packages of Debian 12 are named instead.
+find_program(INSTINCT_DPKG_SHLIBDEPS dpkg-shlibdeps)
+if(INSTINCT_DPKG_SHLIBDEPS)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+else()
+  set(deps "libc6, libstdc++6, libgcc-s1, libgvc6, libcgraph6, libpugixml1v5, zlib1g")
+  if(TARGET instinct_avr_harness)
+    string(APPEND deps ", libsimavr2, libelf1")
+  endif()
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS ${deps})
+  message(STATUS "packaging: no dpkg-shlibdeps (dpkg-dev); the .deb names its dependencies: ${deps}")
+endif()
 # One package: the tool, the headers and the package files together.
 set(CPACK_DEB_COMPONENT_INSTALL OFF)
 set(CPACK_STRIP_FILES ON)
