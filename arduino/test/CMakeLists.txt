@@ -43,17 +43,35 @@ if(NOT INSTINCT_ARDUINO_AVR_GXX OR NOT INSTINCT_FIRMWARE)
   return()
 endif()
 get_filename_component(avr_bin ${INSTINCT_ARDUINO_AVR_GXX} DIRECTORY)
-# With simavr, each example also runs for two seconds on the simulated part
-# and must print what its setup() and its plan print.
-find_program(INSTINCT_SIMAVR simavr)
-if(NOT INSTINCT_SIMAVR)
-  message(STATUS "arduino: simavr not found; the examples are built but not run")
+# With the simavr harness (libsimavr-dev, libelf-dev), each example also
+# runs on the simulated part (sketch_run) and must print what it should.
+set(runner)
+if(TARGET instinct_avr_harness)
+  find_path(INSTINCT_SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
 endif()
-set(run_SerialPlan --expect-output "Instinct ${PROJECT_VERSION}: send a plan")
-# FlashPlan's world (core/core.cpp) reads no echo (range 400) and no bump:
-# the plan attaches and Cruise drives on, cycle after cycle.
-set(run_FlashPlan --expect-output "plan image by instinct ${PROJECT_VERSION}: running"
-                  --expect-output "action 1 200***")
+if(INSTINCT_SIMAVR_INCLUDE_DIR)
+  add_executable(sketch_run sketch_run.cpp)
+  target_include_directories(sketch_run SYSTEM PRIVATE ${INSTINCT_SIMAVR_INCLUDE_DIR})
+  target_link_libraries(sketch_run PRIVATE instinct_avr_harness)
+  instinct_warnings(sketch_run)
+  set(runner --runner $<TARGET_FILE:sketch_run>)
+else()
+  message(STATUS "arduino: no simavr harness; the examples are built but not run")
+endif()
+# SerialPlan: its plan typed in at 100 ms, every line accepted; then at 2 s
+# the counters of the Wander drive (3) and of its action (12), and of an
+# element the plan does not have. The stand-in core's pins read no light
+# and no bump, so Wander runs every plan cycle: its counters must have
+# risen (`D C` replies ID, executions, successes).
+set(run_SerialPlan --run-ms 2500 --type "@100:${PROJECT_SOURCE_DIR}/arduino/examples/SerialPlan/plan.inst"
+                   --type "2000:D C 3" --type "2000:D C 12" --type "2100:D C 99"
+                   --expect "1:Instinct ${PROJECT_VERSION}: send a plan"
+                   --expect "1:3 [1-9][0-9]* [1-9][0-9]*$" --expect "1:12 [1-9][0-9]* [1-9][0-9]*$"
+                   --expect "1:refused: NotFound at column 5$" --forbid "refused: [^N]")
+# FlashPlan: the image attaches, and with no echo (range 400) and no bump
+# Cruise drives on (action 1, 200), ten plan cycles a second.
+set(run_FlashPlan --run-ms 1500 --expect "1:plan image by instinct ${PROJECT_VERSION}: running, 94 bytes of RAM$"
+                  --expect "10:action 1 200$")
 
 # Boards: MCU, ARDUINO_<board> define, upload.maximum_size and
 # upload.maximum_data_size from the core's boards.txt.
@@ -65,8 +83,8 @@ foreach(example SerialPlan FlashPlan)
     set(symbols --flash-symbol planImage)  # the plan stays in flash
   endif()
   set(run)
-  if(INSTINCT_SIMAVR)
-    set(run --simavr ${INSTINCT_SIMAVR} ${run_${example}})
+  if(runner)
+    set(run ${runner} ${run_${example}})
   endif()
   foreach(mcu atmega2560 atmega328p)
     list(GET board_${mcu} 0 board)

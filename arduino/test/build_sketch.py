@@ -11,16 +11,18 @@ does for the AVR core (platform.txt of arduino:avr 1.8.x), with avr-gcc:
   3. linked with LTO and --gc-sections, .hex and .eep written, and the
      sizes printed as the IDE prints them (avr-size -A).
 
+  4. with --runner (sketch_run), run on the simulated part (simavr) with
+     lines typed into its Serial, and what it prints checked (--expect).
+
 Fails when a step fails, when a compile warns (-Wall -Wextra, the IDE's
-"All" warnings), when flash or RAM exceed the board's, or when a symbol
-that must be in flash is not. With --expect-error the compile must fail,
-saying so.
+"All" warnings), when flash or RAM exceed the board's, when a symbol that
+must be in flash is not, or when the run does not print what it should.
+With --expect-error the compile must fail, saying so.
 """
 import argparse
 import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
 
@@ -158,10 +160,13 @@ def main():
     ap.add_argument("--std", default="gnu++14", help="compiler.cpp.extra_flags=-std=<this>; 'none' for the IDE's default")
     ap.add_argument("--flash-symbol", action="append", default=[], help="a symbol that must be in flash")
     ap.add_argument("--expect-error", help="the compile must fail with this text")
-    ap.add_argument("--simavr", help="run the ELF in this simavr")
-    ap.add_argument("--run-seconds", type=float, default=2.0)
-    ap.add_argument("--expect-output", action="append", default=[],
-                    help="a line the sketch must print beginning with this; each trailing * asks for one more")
+    ap.add_argument("--runner", help="sketch_run, to run the ELF in simavr")
+    ap.add_argument("--run-ms", type=int, default=2000, help="simulated milliseconds to run")
+    ap.add_argument("--type", action="append", default=[],
+                    help="AT_MS:LINE typed at that moment, or @AT_MS:FILE for each line of a file")
+    ap.add_argument("--expect", action="append", default=[],
+                    help="COUNT:REGEX: at least COUNT printed lines match REGEX")
+    ap.add_argument("--forbid", action="append", default=[], help="REGEX no printed line may match")
     ap.add_argument("--tools", default="avr-", help="prefix of avr-g++, avr-gcc, avr-gcc-ar, avr-size...")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
@@ -238,31 +243,39 @@ def main():
                 sys.exit("%s is in RAM (0x%s), not in flash" % (s, m.group(1)))
             print("%s is in flash at 0x%s" % (s, m.group(1)))
 
-    if a.simavr:
+    if a.runner:
         simulate(a, elf)
 
 
 def simulate(a, elf):
-    """Runs the ELF in simavr for a while and looks for lines in what it
-    printed on USART0 (simavr echoes each line on its standard error)."""
-    p = subprocess.Popen([a.simavr, "-m", a.mcu, "-f", "16000000", elf], stdout=subprocess.PIPE,
-                         stderr=subprocess.STDOUT, universal_newlines=True)
-    try:
-        out, _ = p.communicate(timeout=a.run_seconds)
-    except subprocess.TimeoutExpired:
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate()
-    text = re.sub(r"\x1b\[[0-9;]*m", "", out)
-    lines = [l.rstrip(".") for l in text.splitlines()]
-    print("simavr, %g s: %d lines, the first: %s" % (a.run_seconds, len(lines), " | ".join(lines[:4])))
-    for want in a.expect_output:
-        n = want.count("*")
-        pat = want.split("*")[0]
-        count = sum(1 for l in lines if l.startswith(pat))
-        need = max(n, 1) if n else 1
-        if count < need:
-            sys.exit("the sketch printed no %s line beginning '%s' in simavr" % ("" if need == 1 else "%d" % need, pat))
-        print("printed %d line(s) beginning '%s'" % (count, pat))
+    """Runs the ELF with sketch_run (simavr) for --run-ms of simulated time,
+    typing the --type lines, and checks what the sketch printed on USART0
+    against each --expect COUNT:REGEX (at least COUNT lines match)."""
+    typed = []
+    for t in a.type:
+        if t.startswith("@"):  # @AT_MS:FILE: every line of the file, at that moment
+            at, path = t[1:].split(":", 1)
+            with open(path) as f:
+                typed += ["%s:%s" % (at, l.rstrip("\n")) for l in f]
+        else:
+            typed.append(t)
+    p = run([a.runner, a.mcu, elf, str(a.run_ms)] + typed, "running the sketch in simavr")
+    lines = p.stdout.splitlines()
+    print("simavr, %d ms: the sketch printed %d lines:" % (a.run_ms, len(lines)))
+    for l in lines[:40]:
+        print("  | " + l)
+    if len(lines) > 40:
+        print("  | ... %d more" % (len(lines) - 40))
+    for e in a.expect:
+        count, regex = e.split(":", 1)
+        n = sum(1 for l in lines if re.match(regex, l))
+        if n < int(count):
+            sys.exit("the sketch printed %d lines matching '%s' in simavr, not %s or more" % (n, regex, count))
+        print("%d lines match '%s'" % (n, regex))
+    for regex in a.forbid:
+        bad = [l for l in lines if re.match(regex, l)]
+        if bad:
+            sys.exit("the sketch printed what it should not (%s): %s" % (regex, bad[0]))
 
 
 if __name__ == "__main__":
