@@ -43,3 +43,12 @@ else()
   add_test(NAME package.deb COMMAND ${CMAKE_COMMAND} -E echo ${why})
   set_tests_properties(package.deb PROPERTIES LABELS package SKIP_REGULAR_EXPRESSION "skipped")
 endif()
+
+# The one version, as each tool says it (the build tree's, in every
+# configuration, even without dpkg).
+add_test(NAME package.version_instinct COMMAND instinct --version)
+add_test(NAME package.version_instinct_image COMMAND instinct-image --version)
+set_tests_properties(package.version_instinct PROPERTIES LABELS package
+                     PASS_REGULAR_EXPRESSION "^instinct ${PROJECT_VERSION}\n$")
+set_tests_properties(package.version_instinct_image PROPERTIES LABELS package
+                     PASS_REGULAR_EXPRESSION "^instinct-image ${PROJECT_VERSION}\n$")
