@@ -30,6 +30,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/instinctConfig.cmake ${CMAKE_CURRENT_B
 # is read (pcfiledir), so a copy installed under any prefix, or unpacked from
 # the .deb anywhere, points at its own headers.
 file(RELATIVE_PATH INSTINCT_PC_TO_PREFIX /${INSTINCT_PKGCONFIG_DIR} /)
+string(REGEX REPLACE "/$" "" INSTINCT_PC_TO_PREFIX "${INSTINCT_PC_TO_PREFIX}")
 configure_file(instinct.pc.in ${CMAKE_CURRENT_BINARY_DIR}/instinct.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/instinct.pc DESTINATION ${INSTINCT_PKGCONFIG_DIR} COMPONENT dev)
 
