@@ -67,10 +67,10 @@ if(INSTINCT_FIRMWARE)
   endif()
 endif()
 # After cli/: install rules, the CMake and pkg-config packages, CPack (.deb).
-add_subdirectory(packaging)
-# The Arduino / PlatformIO library, generated from planner/ (after cli/: its
-# flash example's plan image is written by a host tool).
-add_subdirectory(arduino)
+add_subdirectory(cmake/packaging packaging)
+# The Arduino / PlatformIO library, generated from planner/ into build/arduino
+# (after cli/: its flash example's plan image is written by `instinct image`).
+add_subdirectory(planner/arduino arduino)
 # After cli/ and firmware/: the report runs `instinct`, and the release
 # gate's tests need the firmware.
 add_subdirectory(reports)

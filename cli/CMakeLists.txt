@@ -31,6 +31,7 @@ add_executable(instinct
   src/commands/check_target.cpp
   src/commands/check_explore.cpp
   src/commands/dia.cpp
+  src/commands/image.cpp
   src/commands/world.cpp)
 add_subdirectory(world)  # the Robot World library (instinct world)
 # instinct_model (model/) is defined after this folder; CMake resolves the

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   instinct::cli::addBench(app);
   instinct::cli::addCheck(app);
   instinct::cli::addDia(app);
+  instinct::cli::addImage(app);
   instinct::cli::addWorld(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();

@@ -297,6 +297,26 @@ TEST(Image_Attach, AcceptsTheImageAndCarriesThePlanId) {
   EXPECT_EQ(a.planner.planId(), 4242u);
 }
 
+// The image names the release that wrote it: this build's, from version.h
+// (the host tests have it), and a reader that knows where to find it.
+TEST(Image_Write, RecordsTheReleaseThatWroteIt) {
+  Loaded<> source(kSmall);
+  std::vector<uint8_t> img = imageOf(source.host);
+  ImageRelease r;
+  ASSERT_TRUE(imageRelease(img.data(), img.size(), r));
+  EXPECT_EQ(r.major, INSTINCT_VERSION_MAJOR);
+  EXPECT_EQ(r.minor, INSTINCT_VERSION_MINOR);
+  EXPECT_EQ(r.patch, INSTINCT_VERSION_PATCH);
+  EXPECT_NE(INSTINCT_VERSION, 0) << "version.h should be on the core's include path";
+  EXPECT_EQ(img[21], 0) << "the reserved byte";
+  // The release is under the CRC: a changed release is a corrupt image.
+  img[20] = static_cast<uint8_t>(img[20] + 1);
+  RamImagePlanner<uint8_t> ip{Env()};
+  std::vector<uint8_t> rt(RamImagePlanner<uint8_t>::runtimeBytesFor(img.data(), img.size()) + 16);
+  EXPECT_FALSE(ip.attach(img.data(), img.size(), rt.data(), rt.size()));
+  EXPECT_FALSE(imageRelease(img.data(), kImageHeaderBytes - 1, r));
+}
+
 TEST(Image_Attach, NotAttachedRunsNothing) {
   RamImagePlanner<uint8_t> ip{Env()};
   EXPECT_EQ(ip.runPlan(), ERROR);

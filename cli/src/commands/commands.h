@@ -11,6 +11,7 @@ void addInfo(CLI::App& app);
 void addBench(CLI::App& app);
 void addCheck(CLI::App& app);
 void addDia(CLI::App& app);  // import, export, draw
+void addImage(CLI::App& app);  // a plan's binary image (image.cpp)
 void addWorld(CLI::App& app);  // the Robot World (world.cpp)
 
 // The command lines of a plan file as the bench firmware receives them:

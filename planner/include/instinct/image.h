@@ -2,7 +2,9 @@
 // and a planner that runs such an image with only its runtime state in RAM.
 //
 // Layout (little-endian): 'I' 'P', format version, ID width in bytes, six
-// 16-bit element counts in Kind order, the 16-bit plan ID, then each kind's
+// 16-bit element counts in Kind order, the 16-bit plan ID, the release of
+// instinct that wrote it (major, minor, patch, a byte each) and a zero byte,
+// then each kind's
 // records in Kind order, in linked form, the nodes' firsts (plan.h), the
 // nodes' nesting levels, and a CRC-32 of every byte before it.
 //
@@ -13,11 +15,43 @@
 #include "crc.h"
 #include "planner.h"
 
+// The release, from the generated instinct/version.h where the build made
+// one (hosts, installed copies, the Arduino library); a build without it
+// (the bench firmware) writes 0.0.0, "unknown".
+#if defined(__has_include)
+#if __has_include(<instinct/version.h>)
+#include <instinct/version.h>
+#endif
+#endif
+
 namespace instinct {
 
-constexpr uint8_t kImageVersion = 3;
-constexpr size_t kImageHeaderBytes = 18;
+constexpr uint8_t kImageVersion = 4;
+constexpr size_t kImageHeaderBytes = 22;
 constexpr size_t kImageCrcBytes = 4;
+
+// The release of instinct that wrote an image.
+struct ImageRelease {
+  uint8_t major = 0, minor = 0, patch = 0;
+};
+#ifdef INSTINCT_VERSION_MAJOR
+constexpr ImageRelease kThisRelease{INSTINCT_VERSION_MAJOR, INSTINCT_VERSION_MINOR, INSTINCT_VERSION_PATCH};
+#else
+constexpr ImageRelease kThisRelease{};
+#endif
+
+// The release recorded in an image of this format, read through Mem; false
+// when `image` does not start with such a header.
+template <class Mem = RamMem>
+bool imageRelease(const uint8_t* image, size_t size, ImageRelease& r) {
+  if (size < kImageHeaderBytes || Mem::u8(image) != 'I' || Mem::u8(image + 1) != 'P' ||
+      Mem::u8(image + 2) != kImageVersion)
+    return false;
+  r.major = Mem::u8(image + 18);
+  r.minor = Mem::u8(image + 19);
+  r.patch = Mem::u8(image + 20);
+  return true;
+}
 
 template <class Id>
 size_t imageBytes(const Counts<Id>& c) {
@@ -52,6 +86,10 @@ size_t writeImage(Planner<Id>& p, uint8_t* out, size_t size) {
   }
   out[at++] = static_cast<uint8_t>(p.planId());
   out[at++] = static_cast<uint8_t>(p.planId() >> 8);
+  out[at++] = kThisRelease.major;
+  out[at++] = kThisRelease.minor;
+  out[at++] = kThisRelease.patch;
+  out[at++] = 0;
   for (uint8_t k = 0; k < kKinds; ++k) {
     const size_t n = static_cast<size_t>(c.n[k]) * RecordSize<Id>::at(static_cast<Kind>(k));
     const uint8_t* from = p.view().base[k];

@@ -70,10 +70,10 @@ template <>
 struct IdsInUse<uint8_t> {
   static constexpr bool kKept = true;
   uint8_t bits[32] = {};
-  __attribute__((always_inline)) static uint8_t bit(uint8_t id) { return bitOf(id); }
+  __attribute__((always_inline)) static uint8_t maskOf(uint8_t id) { return bitOf(id); }
   __attribute__((always_inline)) static uint8_t byteOf(uint8_t id) { return byteOfBit(id); }
-  __attribute__((always_inline)) bool has(uint8_t id) const { return bits[byteOf(id)] & bit(id); }
-  void add(uint8_t id) { bits[byteOf(id)] = static_cast<uint8_t>(bits[byteOf(id)] | bit(id)); }
+  __attribute__((always_inline)) bool has(uint8_t id) const { return bits[byteOf(id)] & maskOf(id); }
+  void add(uint8_t id) { bits[byteOf(id)] = static_cast<uint8_t>(bits[byteOf(id)] | maskOf(id)); }
   void clear() {
     for (uint8_t& b : bits) b = 0;
   }

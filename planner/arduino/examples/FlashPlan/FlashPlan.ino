@@ -8,7 +8,7 @@
 // To change the plan, edit plan.inst, check it, and write the image again:
 //
 //   instinct check plan.inst --target atmega328p
-//   instinct-image plan.inst -o plan_image.h
+//   instinct image plan.inst -o plan_image.h
 //
 // The robot: an ultrasonic range finder (trigger pin 7, echo pin 8), a bump
 // switch on pin 2 (closed to ground when it hits something), two motors by

@@ -8,14 +8,8 @@
 #     examples/SerialPlan/, examples/FlashPlan/
 #   build/arduino/Instinct-<version>.zip  for the IDE's "Add .ZIP Library"
 #
-# and instinct-image, the host tool that writes a plan's binary image as a
-# header for a sketch to keep in flash (FlashPlan's plan_image.h is written
-# with it at build time, so it always matches the image format).
-
-add_executable(instinct-image instinct_image.cpp)
-target_link_libraries(instinct-image PRIVATE instinct_host)
-instinct_warnings(instinct-image)
-install(TARGETS instinct-image RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
+# FlashPlan's plan_image.h is written at build time by `instinct image`, so
+# it always matches the image format.
 
 set(lib_dir ${CMAKE_CURRENT_BINARY_DIR}/Instinct)
 set(lib_zip ${CMAKE_CURRENT_BINARY_DIR}/Instinct-${PROJECT_VERSION}.zip)
@@ -26,8 +20,8 @@ file(GLOB core_headers CONFIGURE_DEPENDS ${INSTINCT_CORE_INCLUDE_DIR}/instinct/*
 file(GLOB_RECURSE examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*)
 set(flash_image ${CMAKE_CURRENT_BINARY_DIR}/plan_image.h)
 add_custom_command(OUTPUT ${flash_image}
-                   COMMAND instinct-image ${CMAKE_CURRENT_SOURCE_DIR}/examples/FlashPlan/plan.inst -o ${flash_image}
-                   DEPENDS instinct-image ${CMAKE_CURRENT_SOURCE_DIR}/examples/FlashPlan/plan.inst
+                   COMMAND instinct image ${CMAKE_CURRENT_SOURCE_DIR}/examples/FlashPlan/plan.inst -o ${flash_image}
+                   DEPENDS instinct ${CMAKE_CURRENT_SOURCE_DIR}/examples/FlashPlan/plan.inst
                    COMMENT "Writing the FlashPlan example's plan image")
 add_custom_command(OUTPUT ${lib_dir}/library.properties ${lib_zip}
                    COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}

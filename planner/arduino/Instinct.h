@@ -16,41 +16,10 @@
 #endif
 
 // Arduino.h, which every sketch includes first, defines function-like
-// macros with common names (bit, min, max, abs, round, sq, word, ...); the
-// core has a member function bit(). They are set aside while the core is
-// read and given back after it, so the sketch keeps them.
-#pragma push_macro("bit")
-#pragma push_macro("min")
-#pragma push_macro("max")
-#pragma push_macro("abs")
-#pragma push_macro("round")
-#pragma push_macro("sq")
-#pragma push_macro("constrain")
-#pragma push_macro("word")
-#pragma push_macro("radians")
-#pragma push_macro("degrees")
-#undef bit
-#undef min
-#undef max
-#undef abs
-#undef round
-#undef sq
-#undef constrain
-#undef word
-#undef radians
-#undef degrees
-
+// macros with common names (bit, min, max, abs, round, sq, word, ...): the
+// core uses none of them as a name, so it reads the same after Arduino.h
+// (the example builds include Arduino.h first, as the IDE does).
 #include "instinct/commands.h"
 #include "instinct/image.h"
 #include "instinct/version.h"
 
-#pragma pop_macro("degrees")
-#pragma pop_macro("radians")
-#pragma pop_macro("word")
-#pragma pop_macro("constrain")
-#pragma pop_macro("sq")
-#pragma pop_macro("round")
-#pragma pop_macro("abs")
-#pragma pop_macro("max")
-#pragma pop_macro("min")
-#pragma pop_macro("bit")

@@ -12,7 +12,7 @@ add_test(NAME package.cmake_consumer
          COMMAND ${CMAKE_COMMAND}
                  -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
-                 -DCONSUMER_DIR=${PROJECT_SOURCE_DIR}/packaging/consumer
+                 -DCONSUMER_DIR=${PROJECT_SOURCE_DIR}/cmake/packaging/consumer
                  -DCXX=${CMAKE_CXX_COMPILER}
                  -DPKG_CONFIG=${INSTINCT_PKG_CONFIG}
                  -DVERSION=${PROJECT_VERSION}
@@ -44,11 +44,8 @@ else()
   set_tests_properties(package.deb PROPERTIES LABELS package SKIP_REGULAR_EXPRESSION "skipped")
 endif()
 
-# The one version, as each tool says it (the build tree's, in every
+# The one version, as the tool says it (the build tree's, in every
 # configuration, even without dpkg).
 add_test(NAME package.version_instinct COMMAND instinct --version)
-add_test(NAME package.version_instinct_image COMMAND instinct-image --version)
 set_tests_properties(package.version_instinct PROPERTIES LABELS package
                      PASS_REGULAR_EXPRESSION "^instinct ${PROJECT_VERSION}\n$")
-set_tests_properties(package.version_instinct_image PROPERTIES LABELS package
-                     PASS_REGULAR_EXPRESSION "^instinct-image ${PROJECT_VERSION}\n$")

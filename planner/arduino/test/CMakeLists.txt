@@ -26,7 +26,7 @@ set_tests_properties(arduino.library PROPERTIES LABELS arduino)
 
 foreach(example SerialPlan FlashPlan)
   add_test(NAME arduino.example_plan_${example}
-           COMMAND instinct check ${PROJECT_SOURCE_DIR}/arduino/examples/${example}/plan.inst --strict)
+           COMMAND instinct check ${PROJECT_SOURCE_DIR}/planner/arduino/examples/${example}/plan.inst --strict)
   set_tests_properties(arduino.example_plan_${example} PROPERTIES LABELS arduino)
 endforeach()
 
@@ -63,7 +63,7 @@ endif()
 # element the plan does not have. The stand-in core's pins read no light
 # and no bump, so Wander runs every plan cycle: its counters must have
 # risen (`D C` replies ID, executions, successes).
-set(run_SerialPlan --run-ms 2500 --type "@100:${PROJECT_SOURCE_DIR}/arduino/examples/SerialPlan/plan.inst"
+set(run_SerialPlan --run-ms 2500 --type "@100:${PROJECT_SOURCE_DIR}/planner/arduino/examples/SerialPlan/plan.inst"
                    --type "2000:D C 3" --type "2000:D C 12" --type "2100:D C 99"
                    --expect "1:Instinct ${PROJECT_VERSION}: send a plan"
                    --expect "1:3 [1-9][0-9]* [1-9][0-9]*$" --expect "1:12 [1-9][0-9]* [1-9][0-9]*$"
