@@ -8,8 +8,11 @@ add_library(instinct_host STATIC
   src/footprint.cpp
   src/check.cpp
   src/stack_usage.cpp
-  src/state.cpp)
+  src/state.cpp
+  src/link.cpp)
 target_include_directories(instinct_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The robot link's wire format and line limit, shared with the firmware.
+target_include_directories(instinct_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/avr)
 target_link_libraries(instinct_host PUBLIC instinct_core)
 instinct_warnings(instinct_host)
 include(dia.cmake)  # iVDL drawings (Dia) in and out, plan diagrams (Graphviz)
@@ -30,7 +33,8 @@ add_executable(instinct
   src/commands/check.cpp
   src/commands/check_target.cpp
   src/commands/check_explore.cpp
-  src/commands/dia.cpp)
+  src/commands/dia.cpp
+  src/commands/link.cpp)
 # instinct_model (model/) is defined after this folder; CMake resolves the
 # name when it generates the build.
 target_link_libraries(instinct PRIVATE instinct_host instinct_model instinct_explore CLI11::CLI11)

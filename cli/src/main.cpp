@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   instinct::cli::addBench(app);
   instinct::cli::addCheck(app);
   instinct::cli::addDia(app);
+  instinct::cli::addLink(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();
 }

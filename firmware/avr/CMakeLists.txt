@@ -124,6 +124,23 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
   list(APPEND fw_elfs ${elf})
 endforeach()
 
+# The robot firmware (robot.cpp): a plan at a set rate, uploaded, controlled
+# and watched over USART0 (fw/link.h), senses and actions from the scenario
+# board (board_scenario.cpp); `instinct link --sim` runs it in simavr.
+foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+  foreach(ids 8 16)
+    set(elf robot-id${ids}-${mcu})
+    add_executable(${elf} robot.cpp board_scenario.cpp world.cpp serial.cpp memory.cpp)
+    fw_common(${elf} ${mcu})
+    target_compile_definitions(${elf} PRIVATE FW_ID_BITS=${ids})
+    target_link_options(${elf} PRIVATE -Wl,-Map=${CMAKE_BINARY_DIR}/${elf}.map)
+    list(GET fw_elfs -1 previous)
+    add_dependencies(${elf} ${previous})  # one link at a time (see above)
+    list(APPEND all_outputs $<TARGET_FILE:${elf}>)
+    list(APPEND fw_elfs ${elf})
+  endforeach()
+endforeach()
+
 # avr-size of everything, once all of it is built.
 add_custom_target(sizes ALL
                   COMMAND ${CMAKE_COMMAND} -E echo "avr-size of the core alone (archives) and of each firmware:"

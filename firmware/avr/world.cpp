@@ -192,6 +192,16 @@ void worldSetAction(uint16_t id, instinct::Status status) {
   if (i < actionCount) actionStatuses[i] = status;
 }
 
+int16_t worldSense(uint16_t id) {
+  const uint16_t i = indexOf(senseIds, senseCount, id);
+  return i < senseCount ? senseValues[i] : 0;
+}
+
+instinct::Status worldAction(uint16_t id) {
+  const uint16_t i = indexOf(actionIds, actionCount, id);
+  return i < actionCount ? actionStatuses[i] : instinct::SUCCESS;
+}
+
 instinct::Env worldEnv() {
   instinct::Env env;
   // The gates have the callbacks' calling convention (see above).

@@ -24,6 +24,7 @@
 #include "../avr/fw/protocol.h"
 #include "sim_part.h"
 #include "instinct/access.h"
+#include "instinct/host/link.h"
 
 namespace instinct::avrbench {
 
@@ -173,32 +174,6 @@ ElfInfo readElf(const std::string& path) {
 
 namespace {
 
-const char* refusalName(int r) {
-  static const char* const kNames[] = {"none",           "unknown command", "missing field", "extra field",
-                                       "not a number",   "out of range",    "duplicate ID",  "no room",
-                                       "not found",      "read only"};
-  return r >= 0 && r < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[r] : "refused";
-}
-
-// A SPEC §12 problem the firmware reported (`!p`), in words.
-std::string problemText(int code, int kind, uint32_t id, uint32_t field, uint32_t ref, int maxDepth) {
-  static const char* const kKinds[] = {"Action", "ActionPattern", "Competence", "CompetenceElement",
-                                       "ActionPatternElement", "Drive"};
-  static const char* const kCodes[] = {"no drive", "missing child", "wrong child kind", "missing parent",
-                                       "wrong parent kind", "empty competence", "empty pattern", "cycle",
-                                       "bad image", "too deep"};
-  std::ostringstream m;
-  const bool known = code >= 0 && code < static_cast<int>(sizeof kCodes / sizeof kCodes[0]);
-  m << (known ? kCodes[code] : "problem " + std::to_string(code));
-  if (kind >= 0 && kind < 6 && id) m << ", " << kKinds[kind] << " " << id;
-  if (field) m << " field " << field;
-  if (code == static_cast<int>(instinct::ProblemCode::TooDeep))
-    m << ": it nests " << ref << " competence/pattern levels, more than this build's " << maxDepth
-      << " (INSTINCT_MAX_DEPTH, set by the part's RAM: the path is on the stack)";
-  else if (ref)
-    m << " (" << ref << ")";
-  return m.str();
-}
 std::string problemList(const std::vector<std::string>& problems) {
   std::string s;
   for (const std::string& p : problems) s += (s.empty() ? ": " : "; ") + p;
@@ -355,7 +330,7 @@ void Probe::reply(const std::string& l) {
     uint32_t freeBytes = 0, asked = 0;
     in >> n >> refusal >> field >> freeBytes >> asked;
     std::ostringstream m;
-    m << "plan line " << n << " refused on the AVR (" << refusalName(refusal);
+    m << "plan line " << n << " refused on the AVR (" << host::refusalName(refusal);
     if (field) m << ", field " << field;
     m << ")";
     if (n >= 1 && static_cast<size_t>(n) <= session->planLines.size()) m << ": " << session->planLines[n - 1];
@@ -367,7 +342,7 @@ void Probe::reply(const std::string& l) {
     int code = 0, kind = 0;
     uint32_t id = 0, field = 0, ref = 0;
     in >> code >> kind >> id >> field >> ref;
-    run->problems.push_back(problemText(code, kind, id, field, ref, run->maxDepth));
+    run->problems.push_back(host::firmwareProblem(code, kind, id, field, ref, run->maxDepth));
   } else if (what == "k") {
     int ok = 0;
     in >> ok;

@@ -47,7 +47,8 @@ endif()
 if(harness_simavr AND harness_elf)
   set(INSTINCT_AVR_HARNESS ON)
   add_library(instinct_avr_harness STATIC ${CMAKE_CURRENT_LIST_DIR}/avr_harness.cpp
-                                          ${CMAKE_CURRENT_LIST_DIR}/store_harness.cpp)
+                                          ${CMAKE_CURRENT_LIST_DIR}/store_harness.cpp
+                                          ${CMAKE_CURRENT_LIST_DIR}/link_sim.cpp)
   target_include_directories(instinct_avr_harness PUBLIC ${CMAKE_CURRENT_LIST_DIR})
   target_link_libraries(instinct_avr_harness PUBLIC instinct_host PRIVATE ${harness_simavr} ${harness_elf})
   instinct_warnings(instinct_avr_harness)

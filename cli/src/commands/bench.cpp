@@ -25,6 +25,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "instinct/host/link.h"
 #include "instinct/host/plan_file.h"
 #include "instinct/host/trace.h"
 #include "instinct/image.h"
@@ -120,24 +121,7 @@ std::vector<uint8_t> planImageOf(const std::string& text, const std::string& fil
 
 // --- the plan as the robot receives it ------------------------------------------------
 
-std::vector<std::string> commandLines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    const size_t comment = line.find("//");
-    if (comment != std::string::npos) line.erase(comment);
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    for (std::string x; words >> x;) w.push_back(x);
-    if (w.empty()) continue;
-    const std::string& first = w[0] == "PLAN" && w.size() > 1 ? w[1] : w[0];
-    if (first == "PELEM" || first == "RACTION" || first == "RSENSE") continue;
-    std::string joined;
-    for (const std::string& x : w) joined += (joined.empty() ? "" : " ") + x;
-    out.push_back(joined);
-  }
-  return out;
-}
+std::vector<std::string> commandLines(const std::string& text) { return host::planCommandLines(text); }
 
 namespace {
 

@@ -26,6 +26,10 @@ bool worldAddAction(uint16_t id);
 // Directives. IDs the world does not know read 0 and return SUCCESS.
 void worldSetSense(uint16_t id, int16_t value);
 void worldSetAction(uint16_t id, instinct::Status status);
+// What the world answers now, without a trace record (the robot firmware's
+// scenario board, board_scenario.cpp).
+int16_t worldSense(uint16_t id);
+instinct::Status worldAction(uint16_t id);
 
 // Callbacks for the core, through the gates.
 instinct::Env worldEnv();
