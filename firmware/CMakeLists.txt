@@ -103,6 +103,20 @@ add_dependencies(firmware_tests firmware_avr)
 instinct_warnings(firmware_tests)
 gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The robot link (avr/robot.cpp, `instinct link --sim`): every plan uploaded,
+# read back and run against `instinct run --events`, plans replaced while
+# running, refused uploads, the line's cost and its saturation (label link).
+add_executable(link_tests ${PROJECT_SOURCE_DIR}/firmware/harness/link_test.cpp)
+target_link_libraries(link_tests PRIVATE instinct_avr_harness instinct_host GTest::gtest_main)
+target_compile_definitions(link_tests PRIVATE INSTINCT_FIRMWARE_DIR="${fw_avr_dir}"
+                                              INSTINCT_FIRMWARE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                              INSTINCT_SHARED_PLANS="${INSTINCT_SHARED_PLANS}"
+                                              INSTINCT_PLANS="${PROJECT_SOURCE_DIR}/plans"
+                                              INSTINCT_EXE="$<TARGET_FILE:instinct>")
+add_dependencies(link_tests firmware_avr instinct)
+instinct_warnings(link_tests)
+gtest_discover_tests(link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS link TIMEOUT 300)
+
 # fw_bench(NAME PLAN IDS ENGINE MCU [EVENTS] [TWICE] [MAYNOTFIT] [TOODEEP] SCENARIOS...):
 # one test of `instinct bench ... --format json` through bench_check.
 # MAYNOTFIT: the plan may be too big for the part's RAM (the bench must then

@@ -195,16 +195,22 @@ void LinkClient::frame(const uint8_t* p, size_t n, size_t lineBytes) {
             return;
           }
           e.value = fwlink::unzigzag(v);
+        } else if ((x & 7) == 7) {
+          e.event = static_cast<Event>(((x >> 3) & 3) + 1);
+          e.id = x >> 5;
         } else {
-          e.event = static_cast<Event>(((x >> 2) & 3) + 1);
-          e.id = x >> 4;
-          if (!e.id) {
-            if (!openCount) {
-              ++n_.badFrames;
-              return;
-            }
-            e.id = open[--openCount];
+          // A run: the innermost open elements, each with the same result.
+          e.event = static_cast<Event>(((x >> 3) & 3) + 1);
+          const uint32_t n = (x >> 5) + 1;
+          if (n > openCount) {
+            ++n_.badFrames;
+            return;
           }
+          for (uint32_t i = 1; i < n; ++i) {
+            e.id = open[--openCount];
+            c.events.push_back(e);
+          }
+          e.id = open[--openCount];
         }
         c.events.push_back(e);
       }

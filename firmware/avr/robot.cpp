@@ -55,7 +55,7 @@ constexpr bool kBig = RAMEND > 0x1000;  // ATmega2560 (8 KB) rather than 328P (2
 
 // --- the line: interrupt-driven rings ----------------------------------------------
 
-constexpr uint16_t kTxBytes = kBig ? 512 : 160;
+constexpr uint16_t kTxBytes = kBig ? 1536 : 160;  // on the 2560: 40 cycles of Plan6 at full events
 constexpr uint8_t kRxBytes = 128;  // one whole line and a bit: the host waits for each reply
 uint8_t txRing[kTxBytes];
 volatile uint16_t txHead = 0, txTail = 0;
@@ -67,10 +67,11 @@ uint16_t txNext(uint16_t i) { return static_cast<uint16_t>(i + 1 == kTxBytes ? 0
 
 void lineBegin() {
   // U2X: UBRR = F_CPU / (8 baud) - 1, rounded (16 at 115200: 117,647 baud, 2.1% off, as on an Arduino).
+  // U2X before the divisor: simavr takes the baud rate when UBRR0L is written.
   constexpr uint32_t ubrr = (F_CPU + 4ul * FW_LINK_BAUD) / (8ul * FW_LINK_BAUD) - 1;
+  UCSR0A = _BV(U2X0);
   UBRR0H = static_cast<uint8_t>(ubrr >> 8);
   UBRR0L = static_cast<uint8_t>(ubrr);
-  UCSR0A = _BV(U2X0);
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
   UCSR0B = _BV(TXEN0) | _BV(RXEN0) | _BV(RXCIE0);
 }
@@ -277,6 +278,7 @@ uint16_t cycleEvents = 0;
 bool cycleFull = false;
 
 uint32_t cycleNumber = 0, eventsSent = 0, eventsDropped = 0, cyclesLost = 0, late = 0;
+uint16_t longest = 0, lastTook = 0;  // ticks of the longest and the last plan cycle, frame included
 uint32_t due = 0, period = kTicksPerSecond / 50, lastFrameTicks = 0;
 uint32_t clockTicks = 0, timerDue = 0;
 uint32_t stepsLeft = 0;  // 0: run until !stop
@@ -285,39 +287,54 @@ uint16_t rate = 50;
 uint8_t monFlags = 0;
 
 #if INSTINCT_MONITOR
-// The elements whose executed event has had no result yet (fw/link.h).
+// The elements whose executed event has had no result yet, and the run of
+// like results being gathered into one token (fw/link.h).
 Id open[fwlink::kOpenMax];
-uint8_t openCount = 0;
+uint8_t openCount = 0, runK = 0, runN = 0;
 
-void onEvent(void*, const instinct::MonitorEvent& e) {
-  ++cycleEvents;
+void append(const uint8_t* ev, uint8_t n) {
   if (cycleFull) return;
-  uint8_t ev[10];
-  uint8_t* p = ev;
-  const Id id = static_cast<Id>(e.id);
-  switch (e.event) {
-    case instinct::Event::Executed:
-      p = fwlink::putVarint(p, fwlink::executedToken(id));
-      if (openCount < fwlink::kOpenMax) open[openCount++] = id;
-      break;
-    case instinct::Event::Sense:
-      p = fwlink::putVarint(p, fwlink::senseToken(e.senseID));
-      p = fwlink::putVarint(p, fwlink::zigzag(e.value));
-      break;
-    default: {
-      const uint8_t k = static_cast<uint8_t>(static_cast<uint8_t>(e.event) - 1);
-      const bool innermost = openCount && open[openCount - 1] == id;
-      p = fwlink::putVarint(p, fwlink::resultToken(innermost ? 0 : id, k));
-      if (innermost) --openCount;
-      break;
-    }
-  }
-  const uint8_t n = static_cast<uint8_t>(p - ev);
   if (cycleLen + n > kCycleBytes) {
     cycleFull = true;
     return;
   }
   for (uint8_t i = 0; i < n; ++i) cycleBuf[cycleLen++] = ev[i];
+}
+
+void flushRun() {
+  if (!runN) return;
+  uint8_t ev[5];
+  append(ev, static_cast<uint8_t>(fwlink::putVarint(ev, fwlink::resultRunToken(runN, runK)) - ev));
+  runN = 0;
+}
+
+void onEvent(void*, const instinct::MonitorEvent& e) {
+  ++cycleEvents;
+  uint8_t ev[10];
+  uint8_t* p = ev;
+  const Id id = static_cast<Id>(e.id);
+  if (e.event != instinct::Event::Executed && e.event != instinct::Event::Sense) {
+    const uint8_t k = static_cast<uint8_t>(static_cast<uint8_t>(e.event) - 1);
+    if (openCount && open[openCount - 1] == id) {
+      --openCount;
+      if (runN && (runK != k || runN == fwlink::kRunMax)) flushRun();
+      runK = k;
+      ++runN;
+      return;
+    }
+    flushRun();
+    p = fwlink::putVarint(p, fwlink::resultToken(id, k));
+  } else {
+    flushRun();
+    if (e.event == instinct::Event::Executed) {
+      p = fwlink::putVarint(p, fwlink::executedToken(id));
+      if (openCount < fwlink::kOpenMax) open[openCount++] = id;
+    } else {
+      p = fwlink::putVarint(p, fwlink::senseToken(e.senseID));
+      p = fwlink::putVarint(p, fwlink::zigzag(e.value));
+    }
+  }
+  append(ev, static_cast<uint8_t>(p - ev));
 }
 const instinct::Monitor kMonitor = {nullptr, onEvent};
 #endif
@@ -343,6 +360,7 @@ void sendSync(uint32_t now) {
 }
 
 void runCycle(uint32_t now) {
+  GPIOR1 = fwproto::kMarkLoad;  // the whole cycle, frame and all
   ++cycleNumber;
   if (syncDue || cycleNumber % fwlink::kSyncEvery == 0 ||
       now - lastFrameTicks >= (1ul << (15 + fwlink::kCycleTimeShift)))
@@ -353,8 +371,14 @@ void runCycle(uint32_t now) {
   cycleFull = false;
 #if INSTINCT_MONITOR
   openCount = 0;
+  runN = 0;
 #endif
+  GPIOR1 = fwproto::kMarkPlan;  // for the simulator's timing (link_sim.h); one out each
   const instinct::Status r = active->runPlan();
+  GPIOR1 = fwproto::kMarkPlanEnd;
+#if INSTINCT_MONITOR
+  flushRun();
+#endif
   if (stepsLeft && --stepsLeft == 0) running = false;
   cycleBuf[0] = fwlink::kCycle;
   put16(cycleBuf + 2, static_cast<uint16_t>(cycleNumber));
@@ -369,6 +393,10 @@ void runCycle(uint32_t now) {
     if (!queueFrame(cycleBuf, n, kReplyRoom)) ++cyclesLost;
     eventsDropped += cycleEvents;
   }
+  GPIOR1 = fwproto::kMarkLoadEnd;
+  const uint32_t took = ticks() - now;
+  lastTook = static_cast<uint16_t>(took > 0xFFFF ? 0xFFFF : took);
+  if (lastTook > longest) longest = lastTook;
   if (!running) {
     replyStart(fwlink::kNotice, 0);
     replyText(PSTR("stopped"));
@@ -483,6 +511,11 @@ void status() {
   replyNumber(cyclesLost);
   replyText(PSTR(" late"));
   replyNumber(late);
+  replyText(PSTR(" longest"));
+  replyNumber(longest * (fwlink::kTickNs / 1000u));
+  replyText(PSTR("us last"));
+  replyNumber(lastTook * (fwlink::kTickNs / 1000u));
+  replyText(PSTR("us"));
   replyText(PSTR(" plan"));
   replyNumber(hasPlan ? active->planId() : 0);
   replyText(PSTR(" slot"));
@@ -623,7 +656,7 @@ int main() {
       runCycle(now);
       due += period;
       now = ticks();
-      if (static_cast<int32_t>(now - due) > static_cast<int32_t>(period)) {
+      if (running && static_cast<int32_t>(now - due) > static_cast<int32_t>(period)) {
         ++late;  // more than a period behind: start again from now, no burst
         due = now;
       }

@@ -5,11 +5,13 @@
 #include <sim_io.h>
 #include <sim_irq.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
 #include <thread>
 
+#include "../avr/fw/protocol.h"
 #include "sim_part.h"
 
 namespace instinct::avrbench {
@@ -20,6 +22,11 @@ constexpr uint32_t kFrequency = 16000000;
 
 void onByte(avr_irq_t*, uint32_t value, void* param) {
   static_cast<SimRobot*>(param)->fromAvr(static_cast<uint8_t>(value & 0xFF));
+}
+
+void onMark(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+  avr->data[addr] = v;
+  static_cast<SimRobot*>(param)->mark(v, avr->cycle);
 }
 
 // Sleeping costs nothing here: simavr jumps to the next timer event instead
@@ -57,6 +64,7 @@ std::unique_ptr<SimRobot> SimRobot::start(const std::string& mcu, const std::str
   r->in_ = u.in;
   r->avr_->sleep = noSleep;
   avr_irq_register_notify(u.out, onByte, r.get());
+  avr_register_io_write(r->avr_, fwproto::kGpior1, onMark, r.get());
   return r;
 }
 
@@ -78,8 +86,9 @@ bool SimRobot::step() {
     error_ = state == cpu_Crashed ? "the robot firmware crashed" : "the robot firmware stopped";
     return false;
   }
-  // One byte a byte-time, as a real line delivers them.
-  if (!toAvr_.empty() && avr_->cycle >= nextFeed_) {
+  // One byte a byte-time, as a real line delivers them, once the firmware
+  // listens (RXEN0 in UCSR0B: before, simavr's UART drops what comes).
+  if (!toAvr_.empty() && avr_->cycle >= nextFeed_ && (avr_->data[0xC1] & 0x10)) {
     avr_raise_irq(static_cast<avr_irq_t*>(in_), toAvr_.front());
     toAvr_.pop_front();
     nextFeed_ = avr_->cycle + cyclesPerByte();
@@ -93,7 +102,9 @@ bool SimRobot::write(const std::string& bytes) {
 }
 
 bool SimRobot::read(std::vector<uint8_t>& in, double seconds) {
-  const uint64_t end = avr_->cycle + static_cast<uint64_t>(seconds * kFrequency);
+  // At least one instruction, so that a caller waiting out a fraction of a
+  // cycle sees time pass.
+  const uint64_t end = avr_->cycle + std::max<uint64_t>(1, static_cast<uint64_t>(seconds * kFrequency));
   while (avr_->cycle < end) {
     if (!step()) return false;
     if (realTime_) {
@@ -119,5 +130,22 @@ void SimRobot::setRealTime(bool on) {
 }
 
 uint64_t SimRobot::cycles() const { return avr_->cycle; }
+
+void SimRobot::mark(uint8_t m, uint64_t at) {
+  switch (m) {
+    case fwproto::kMarkPlan: planAt_ = at; break;
+    case fwproto::kMarkPlanEnd:
+      timing_.planSum += at - planAt_;
+      timing_.planMax = std::max(timing_.planMax, at - planAt_);
+      break;
+    case fwproto::kMarkLoad: wholeAt_ = at; break;
+    case fwproto::kMarkLoadEnd:
+      ++timing_.cycles;
+      timing_.wholeSum += at - wholeAt_;
+      timing_.wholeMax = std::max(timing_.wholeMax, at - wholeAt_);
+      break;
+    default: break;
+  }
+}
 
 }  // namespace instinct::avrbench

@@ -35,6 +35,14 @@ class SimRobot : public host::LinkTransport {
   // Called by simavr: a byte the firmware sent.
   void fromAvr(uint8_t b) { out_.push_back(b); }
 
+  // CPU cycles the firmware spent per plan cycle, from its GPIOR1 marks:
+  // in runPlan, and in the whole cycle (events packed, frame queued).
+  struct Timing {
+    uint64_t cycles = 0, planSum = 0, planMax = 0, wholeSum = 0, wholeMax = 0;
+  };
+  const Timing& timing() const { return timing_; }
+  void mark(uint8_t m, uint64_t at);
+
  private:
   SimRobot() = default;
   avr_t* avr_ = nullptr;
@@ -46,6 +54,8 @@ class SimRobot : public host::LinkTransport {
   bool realTime_ = false;
   double wallStart_ = 0;
   uint64_t cycleStart_ = 0;
+  Timing timing_;
+  uint64_t planAt_ = 0, wholeAt_ = 0;
   uint32_t cyclesPerByte() const;
   bool step();
 };

@@ -184,6 +184,14 @@ bool doScenario(const LinkOptions& o, Session& s) {
   std::cerr << o.scenario << ": " << cycles << " cycles, " << events << " events, " << bytes
             << " bytes of cycle frames on the line (" << std::fixed << std::setprecision(1)
             << (cycles ? static_cast<double>(bytes) / static_cast<double>(cycles) : 0.0) << " a cycle)\n";
+#if INSTINCT_BENCH_AVR
+  if (s.sim && s.sim->timing().cycles) {
+    const avrbench::SimRobot::Timing& t = s.sim->timing();
+    std::cerr << "AVR cycles a plan cycle: runPlan mean " << t.planSum / t.cycles << " max " << t.planMax
+              << ", the whole cycle (events packed, frame queued) mean " << t.wholeSum / t.cycles << " max "
+              << t.wholeMax << "\n";
+  }
+#endif
   if (n.droppedEvents || n.lostFrames || n.badFrames)
     std::cerr << "instinct link: " << n.droppedEvents << " events dropped, " << n.lostFrames << " frames lost, "
               << n.badFrames << " bad frames\n";

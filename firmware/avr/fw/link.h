@@ -34,14 +34,18 @@
 //                  cycle's monitor events in order, each a token varint(x):
 //                    x = id << 1              executed (id: the element's ID)
 //                    x = senseID << 2 | 1     sense, then zigzag varint(value)
-//                    x = id << 4 | k << 2 | 3 success, in-progress, fail,
-//                                             error (k = 0..3); id 0 means
-//                                             the innermost element whose
-//                                             executed event has no result yet
-//                  A result closes the element it names, and the engine's
-//                  results come innermost first, so nearly every result is
-//                  one byte; the encoder and the decoder keep the same stack
-//                  of open elements (kOpenMax deep, empty at a cycle's start).
+//                    x = (n - 1) << 5 | k << 3 | 3
+//                                             result k (0 success, 1 in-progress,
+//                                             2 fail, 3 error) of the innermost
+//                                             open element, and of the n - 1
+//                                             open ones around it, innermost first
+//                    x = id << 5 | k << 3 | 7 result k of element id
+//                  An element is open from its executed event to its result.
+//                  The engine's results come innermost first, often several
+//                  alike (a success climbing up as in-progress), so most take
+//                  one byte for them all; the encoder and the decoder keep the
+//                  same stack of open elements (kOpenMax deep, empty at a
+//                  cycle's start).
 //   'D' cycle whose events were dropped: as 'C' (no events), then
 //                  varint(events dropped in this cycle)
 //   'S' sync       seq, cycle (32 bits), time (32 bits, 4 us units), events
@@ -77,7 +81,11 @@ constexpr uint8_t kOpenMax = 40;
 // Token kinds.
 constexpr uint32_t executedToken(uint32_t id) { return id << 1; }
 constexpr uint32_t senseToken(uint32_t senseId) { return senseId << 2 | 1u; }
-constexpr uint32_t resultToken(uint32_t id, uint8_t k) { return id << 4 | static_cast<uint32_t>(k) << 2 | 3u; }
+constexpr uint32_t resultRunToken(uint8_t n, uint8_t k) {
+  return static_cast<uint32_t>(n - 1u) << 5 | static_cast<uint32_t>(k) << 3 | 3u;
+}
+constexpr uint32_t resultToken(uint32_t id, uint8_t k) { return id << 5 | static_cast<uint32_t>(k) << 3 | 7u; }
+constexpr uint8_t kRunMax = 4;  // a run token of up to 4 results is one byte
 // Bytes a payload of n bytes takes on the line: CRC, COBS code bytes, the end.
 constexpr size_t lineBytes(size_t n) { return n + 1 + (n + 1) / 254 + 1 + 1; }
 
