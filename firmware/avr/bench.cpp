@@ -22,6 +22,7 @@
 #include "fw/protocol.h"
 #include "fw/serial.h"
 #include "fw/world.h"
+#include "fw/words.h"
 
 #ifndef FW_ID_BITS
 #define FW_ID_BITS 8
@@ -166,17 +167,7 @@ void outputLine(void*, const char* text, uint8_t length) {
 
 // --- parsing -------------------------------------------------------------------
 
-// The next decimal number (optional '-') after spaces; false when there is none.
-bool number(const char*& p, int32_t& v) {
-  while (*p == ' ') ++p;
-  const bool negative = *p == '-';
-  if (negative) ++p;
-  if (*p < '0' || *p > '9') return false;
-  uint32_t u = 0;
-  while (*p >= '0' && *p <= '9') u = u * 10u + static_cast<uint8_t>(*p++ - '0');
-  v = negative ? -static_cast<int32_t>(u) : static_cast<int32_t>(u);
-  return true;
-}
+using fw::number;
 
 // --- the session -----------------------------------------------------------------
 

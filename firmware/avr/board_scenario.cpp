@@ -9,6 +9,7 @@
 #include <avr/pgmspace.h>
 
 #include "fw/board.h"
+#include "fw/words.h"
 #include "fw/world.h"
 
 namespace fw {
@@ -16,27 +17,9 @@ namespace board {
 
 namespace {
 
-bool number(const char*& p, int32_t& v) {
-  while (*p == ' ') ++p;
-  const bool negative = *p == '-';
-  if (negative) ++p;
-  if (*p < '0' || *p > '9') return false;
-  int32_t u = 0;
-  while (*p >= '0' && *p <= '9' && u < 1000000) u = u * 10 + (*p++ - '0');
-  v = negative ? -u : u;
-  return *p == '\0' || *p == ' ';
-}
-
 void say(char* reply, const char* text) {
   while ((*reply++ = static_cast<char>(pgm_read_byte(text++)))) {
   }
-}
-
-bool is(const char* line, const char* word) {
-  while (pgm_read_byte(word)) {
-    if (*line++ != static_cast<char>(pgm_read_byte(word++))) return false;
-  }
-  return *line == ' ' || *line == '\0';
 }
 
 }  // namespace
@@ -51,21 +34,21 @@ bool command(const char* line, char* reply, bool& ok) {
   int32_t a = 0, b = 0;
   const char* p = line;
   reply[0] = '\0';
-  if (is(line, PSTR("!world"))) {
+  if (isWord(line, PSTR("!world"))) {
     p += 6;
-    ok = number(p, a) && number(p, b) && a >= 0 && b >= 0 && a < 4096 && b < 4096 &&
+    ok = number(p, a) && number(p, b) && !*p && a >= 0 && b >= 0 && a < 4096 && b < 4096 &&
          worldBegin(static_cast<uint16_t>(a), static_cast<uint16_t>(b));
     if (!ok) say(reply, PSTR("no room for the world (set it before the first upload)"));
-  } else if (is(line, PSTR("!ws")) || is(line, PSTR("!wa"))) {
+  } else if (is(line, PSTR("!ws")) || isWord(line, PSTR("!wa"))) {
     const bool sense = line[2] == 's';
     p += 3;
-    ok = number(p, a) && a >= 0 && a <= 0xFFFF &&
+    ok = number(p, a) && !*p && a >= 0 && a <= 0xFFFF &&
          (sense ? worldAddSense(static_cast<uint16_t>(a)) : worldAddAction(static_cast<uint16_t>(a)));
     if (!ok) say(reply, PSTR("not the next ID of the world"));
-  } else if (is(line, PSTR("!s")) || is(line, PSTR("!a"))) {
+  } else if (is(line, PSTR("!s")) || isWord(line, PSTR("!a"))) {
     const bool sense = line[1] == 's';
     p += 2;
-    ok = number(p, a) && number(p, b) && a >= 0 && a <= 0xFFFF &&
+    ok = number(p, a) && number(p, b) && !*p && a >= 0 && a <= 0xFFFF &&
          (sense ? b >= -32768 && b <= 32767 : b >= 0 && b <= 3);
     if (ok && sense) worldSetSense(static_cast<uint16_t>(a), static_cast<int16_t>(b));
     if (ok && !sense) worldSetAction(static_cast<uint16_t>(a), static_cast<instinct::Status>(b));

@@ -26,6 +26,7 @@
 #include "fw/link.h"
 #include "fw/memory.h"
 #include "fw/protocol.h"
+#include "fw/words.h"
 
 #ifndef FW_ID_BITS
 #define FW_ID_BITS 8
@@ -416,11 +417,7 @@ void start() {
 
 char line[fwproto::kLineMax + 1];
 
-bool is(const char* text, const char* word) {
-  while (pgm_read_byte(word))
-    if (*text++ != static_cast<char>(pgm_read_byte(word++))) return false;
-  return *text == ' ' || *text == '\0';
-}
+using fw::isWord;
 
 // The number after the command word; false when there is none or more.
 bool argument(const char* p, uint32_t lo, uint32_t hi, uint32_t& v) {
@@ -525,12 +522,12 @@ void status() {
 
 void control(const char* text) {
   uint32_t v = 0;
-  if (is(text, PSTR("!upload"))) {
+  if (isWord(text, PSTR("!upload"))) {
     slotsBegin();
     staging->clear();
     uploading = true;
     ok();
-  } else if (is(text, PSTR("!commit"))) {
+  } else if (isWord(text, PSTR("!commit"))) {
     if (!uploading) return refuse(PSTR("no upload"));
     uploading = false;
     replyStart(fwlink::kReply, fwlink::kReplyError);
@@ -551,33 +548,33 @@ void control(const char* text) {
     replyText(PSTR("from cycle"));
     replyNumber(cycleNumber + 1);
     replySend();
-  } else if (is(text, PSTR("!abort"))) {
+  } else if (isWord(text, PSTR("!abort"))) {
     uploading = false;
     staging->clear();
     ok();
-  } else if (is(text, PSTR("!run"))) {
+  } else if (isWord(text, PSTR("!run"))) {
     if (!hasPlan) return refuse(PSTR("no plan"));
     stepsLeft = 0;
     start();
     ok();
-  } else if (is(text, PSTR("!stop"))) {
+  } else if (isWord(text, PSTR("!stop"))) {
     running = false;
     stepsLeft = 0;
     ok();
-  } else if (is(text, PSTR("!step"))) {
+  } else if (isWord(text, PSTR("!step"))) {
     if (!argument(text, 1, 0xFFFFFFFFul, v)) v = text[5] ? 0 : 1;
     if (!v) return refuse(PSTR("expected !step [K], K >= 1"));
     if (!hasPlan) return refuse(PSTR("no plan"));
     stepsLeft = v;
     start();
     ok();
-  } else if (is(text, PSTR("!rate"))) {
+  } else if (isWord(text, PSTR("!rate"))) {
     if (!argument(text, 1, fwlink::kMaxRate, v)) return refuse(PSTR("expected !rate HZ, 1..2000"));
     rate = static_cast<uint16_t>(v);
     period = kTicksPerSecond / rate;
     syncDue = true;
     ok();
-  } else if (is(text, PSTR("!mon"))) {
+  } else if (isWord(text, PSTR("!mon"))) {
     if (!argument(text, 0, instinct::kAllEvents, v)) return refuse(PSTR("expected !mon FLAGS, 0..63"));
 #if !INSTINCT_MONITOR
     if (v) return refuse(PSTR("no monitor in this build"));
@@ -585,23 +582,23 @@ void control(const char* text) {
     monFlags = static_cast<uint8_t>(v);
     setMonitor(*active);
     ok();
-  } else if (is(text, PSTR("!clock"))) {
+  } else if (isWord(text, PSTR("!clock"))) {
     if (!argument(text, 0, 60000, v)) return refuse(PSTR("expected !clock MS, 0..60000"));
     clockTicks = v * (kTicksPerSecond / 1000);
     timerDue = ticks() + clockTicks;
     ok();
-  } else if (is(text, PSTR("!tick"))) {
+  } else if (isWord(text, PSTR("!tick"))) {
     if (!argument(text, 0, 65535, v)) return refuse(PSTR("expected !tick N, 0..65535"));
     active->processTimers(static_cast<uint16_t>(v));
     ok();
-  } else if (is(text, PSTR("!status"))) {
+  } else if (isWord(text, PSTR("!status"))) {
     status();
-  } else if (is(text, PSTR("!hello"))) {
+  } else if (isWord(text, PSTR("!hello"))) {
     hello(fwlink::kReply);
   } else {
     char answer[49];
     bool fine = false;
-    if (slotsReady && (is(text, PSTR("!world")))) return refuse(PSTR("the world comes before the first upload"));
+    if (slotsReady && (isWord(text, PSTR("!world")))) return refuse(PSTR("the world comes before the first upload"));
     if (!fw::board::command(text, answer, fine)) return refuse(PSTR("unknown command"));
     replyStart(fwlink::kReply, fine ? fwlink::kReplyOk : fwlink::kReplyError);
     replyRam(answer);

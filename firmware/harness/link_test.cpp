@@ -175,15 +175,20 @@ char planOf(const host::LinkCycle& c) {
   return a && !b ? 'A' : b && !a ? 'B' : '?';
 }
 
+// A fresh robot running plan A at `rate`, every event on.
+void runningA(Robot& r, int rate) {
+  ASSERT_NO_FATAL_FAILURE(boot(r));
+  ASSERT_TRUE(host::upload(*r.link, kPlanA, "a.inst", 8).ok);
+  ok(r, "!rate " + std::to_string(rate));
+  ok(r, "!mon 63");
+  ok(r, "!run");
+}
+
 }  // namespace
 
 TEST(RobotLink, APlanReplacedWhileRunningSwitchesBetweenCyclesNeverWithin) {
   Robot r;
-  ASSERT_NO_FATAL_FAILURE(boot(r));
-  ASSERT_TRUE(host::upload(*r.link, kPlanA, "a.inst", 8).ok);
-  ok(r, "!rate 500");
-  ok(r, "!mon 63");
-  ok(r, "!run");
+  ASSERT_NO_FATAL_FAILURE(runningA(r, 500));
   r.link->pump(0.05);
   const size_t before = r.cycles.size();
   const host::UploadResult u = host::upload(*r.link, kPlanB, "b.inst", 8);
@@ -214,11 +219,7 @@ TEST(RobotLink, APlanReplacedWhileRunningSwitchesBetweenCyclesNeverWithin) {
 
 TEST(RobotLink, ARefusedUploadLeavesTheOldPlanRunning) {
   Robot r;
-  ASSERT_NO_FATAL_FAILURE(boot(r));
-  ASSERT_TRUE(host::upload(*r.link, kPlanA, "a.inst", 8).ok);
-  ok(r, "!rate 200");
-  ok(r, "!mon 63");
-  ok(r, "!run");
+  ASSERT_NO_FATAL_FAILURE(runningA(r, 200));
   // Not well formed (a drive whose child is not there): the host will not send it...
   const std::string notWellFormed = "R I 0 0 0 0 1 1\nA D 50 99 5 0 1 4 0 0 0 0 0 0\nA A 51 1 0\n";
   const host::UploadResult bad = host::upload(*r.link, notWellFormed, "bad.inst", 8);
@@ -306,6 +307,18 @@ FreeRun runFree(Robot& r, const host::Scenario& sc, int rate) {
   return f;
 }
 
+// The R5 plan on a fresh robot, in the world of its scripted minute, every event on.
+void withPlan6(Robot& r, const std::string& plan, std::string& text, host::Scenario& sc) {
+  host::Diagnostics d;
+  ASSERT_TRUE(host::readPlanFile(plan, text, d));
+  ASSERT_TRUE(host::loadScenarioFile(INSTINCT_FIRMWARE_SOURCE_DIR "/scenarios/plan6.scn", 8, sc, d));
+  ASSERT_NO_FATAL_FAILURE(boot(r));
+  std::string error;
+  ASSERT_TRUE(host::sendWorld(*r.link, {&sc}, error)) << error;
+  ASSERT_TRUE(host::upload(*r.link, text, plan, 8).ok);
+  ok(r, "!mon 63");
+}
+
 }  // namespace
 
 // The link's cost for the R5 plan with every event on, and the highest plan
@@ -313,17 +326,10 @@ FreeRun runFree(Robot& r, const host::Scenario& sc, int rate) {
 TEST(RobotLink, Plan6BytesPerCycleAndTheHighestRateWithNoDrops) {
   const std::string plan = std::string(INSTINCT_SHARED_PLANS) + "/r5/Plan6.inst";
   if (!fs::exists(plan)) GTEST_SKIP() << plan << " is absent";
-  std::string text;
-  host::Diagnostics d;
-  ASSERT_TRUE(host::readPlanFile(plan, text, d));
+  std::string text, error;
   host::Scenario sc;
-  ASSERT_TRUE(host::loadScenarioFile(INSTINCT_FIRMWARE_SOURCE_DIR "/scenarios/plan6.scn", 8, sc, d));
   Robot r;
-  ASSERT_NO_FATAL_FAILURE(boot(r));
-  std::string error;
-  ASSERT_TRUE(host::sendWorld(*r.link, {&sc}, error)) << error;
-  ASSERT_TRUE(host::upload(*r.link, text, plan, 8).ok);
-  ok(r, "!mon 63");
+  ASSERT_NO_FATAL_FAILURE(withPlan6(r, plan, text, sc));
   // Bisection: `lo` carries every event, `hi` drops some.
   int lo = 50, hi = 2000;
   FreeRun atLo = runFree(r, sc, lo);
@@ -358,17 +364,10 @@ TEST(RobotLink, Plan6BytesPerCycleAndTheHighestRateWithNoDrops) {
 TEST(RobotLink, ASaturatedLineDropsEventsNotCyclesAndThePlanRunsAsOnTheHost) {
   const std::string plan = std::string(INSTINCT_SHARED_PLANS) + "/r5/Plan6.inst";
   if (!fs::exists(plan)) GTEST_SKIP() << plan << " is absent";
-  std::string text;
-  host::Diagnostics d;
-  ASSERT_TRUE(host::readPlanFile(plan, text, d));
+  std::string text, error;
   host::Scenario sc;
-  ASSERT_TRUE(host::loadScenarioFile(INSTINCT_FIRMWARE_SOURCE_DIR "/scenarios/plan6.scn", 8, sc, d));
   Robot r;
-  ASSERT_NO_FATAL_FAILURE(boot(r));
-  std::string error;
-  ASSERT_TRUE(host::sendWorld(*r.link, {&sc}, error)) << error;
-  ASSERT_TRUE(host::upload(*r.link, text, plan, 8).ok);
-  ok(r, "!mon 63");
+  ASSERT_NO_FATAL_FAILURE(withPlan6(r, plan, text, sc));
   // 450 Hz: 2.2 ms a cycle, more than the longest Plan6 cycle with every
   // event on takes the CPU (2 ms), and more events than 115200 baud carries.
   constexpr double kPeriod = 1.0 / 450;
