@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   instinct::cli::addCheck(app);
   instinct::cli::addDia(app);
   instinct::cli::addLink(app);
+  instinct::cli::addReplay(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();
 }

@@ -39,13 +39,13 @@ bool command(const char* line, char* reply, bool& ok) {
     ok = number(p, a) && number(p, b) && !*p && a >= 0 && b >= 0 && a < 4096 && b < 4096 &&
          worldBegin(static_cast<uint16_t>(a), static_cast<uint16_t>(b));
     if (!ok) say(reply, PSTR("no room for the world (set it before the first upload)"));
-  } else if (is(line, PSTR("!ws")) || isWord(line, PSTR("!wa"))) {
+  } else if (isWord(line, PSTR("!ws")) || isWord(line, PSTR("!wa"))) {
     const bool sense = line[2] == 's';
     p += 3;
     ok = number(p, a) && !*p && a >= 0 && a <= 0xFFFF &&
          (sense ? worldAddSense(static_cast<uint16_t>(a)) : worldAddAction(static_cast<uint16_t>(a)));
     if (!ok) say(reply, PSTR("not the next ID of the world"));
-  } else if (is(line, PSTR("!s")) || isWord(line, PSTR("!a"))) {
+  } else if (isWord(line, PSTR("!s")) || isWord(line, PSTR("!a"))) {
     const bool sense = line[1] == 's';
     p += 2;
     ok = number(p, a) && number(p, b) && !*p && a >= 0 && a <= 0xFFFF &&

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <set>
 
+#include <unistd.h>
+
 #include "instinct/host/check.h"
 #include "instinct/host/link.h"
 #include "instinct/host/plan_file.h"
@@ -467,4 +469,11 @@ TEST(RobotLink, TheCommandLineToolPlaysAScenarioAsInstinctRunDoes) {
   const std::string status = output(exe + " link --sim --firmware " INSTINCT_FIRMWARE_DIR " upload " + plan +
                                     " step 3 status 2>/dev/null");
   EXPECT_EQ(status.rfind("cycle 3 running 0 rate 50", 0), 0u) << status;
+  // The monitor's log holds every event: replayed, it is the same run again.
+  const std::string log = (fs::temp_directory_path() / ("link-test-" + std::to_string(getpid()) + ".jsonl")).string();
+  const std::string screen = output(exe + " link --sim --firmware " INSTINCT_FIRMWARE_DIR " upload " + plan +
+                                    " monitor --fast --scenario " + scn + " --log " + log + " 2>/dev/null");
+  EXPECT_NE(screen.find("dropped 0 events in 0 cycles"), std::string::npos) << screen;
+  EXPECT_EQ(output(exe + " replay --trace " + log), run);
+  fs::remove(log);
 }

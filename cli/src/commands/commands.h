@@ -11,7 +11,8 @@ void addInfo(CLI::App& app);
 void addBench(CLI::App& app);
 void addCheck(CLI::App& app);
 void addDia(CLI::App& app);  // import, export, draw
-void addLink(CLI::App& app);  // the robot link
+void addLink(CLI::App& app);    // the robot link
+void addReplay(CLI::App& app);  // a monitor log of the link
 
 // The command lines of a plan file as the bench firmware receives them:
 // `//` comments cut, blank lines and names lines (PELEM, RACTION, RSENSE:

@@ -400,7 +400,75 @@ bool doMonitor(const LinkOptions& o, Session& s) {
   return ok;
 }
 
+// instinct replay: a monitor log (JSON lines) as the run it records.
+struct ReplayOptions {
+  std::string log, names;
+  bool trace = false;
+  int ids = 8;
+};
+
+int replay(const ReplayOptions& o) {
+  std::ifstream in(o.log);
+  if (!in) return fail("cannot read " + o.log), 1;
+  host::Names names;
+  if (!o.names.empty()) {
+    host::Diagnostics diags;
+    if (!host::loadNamesFile(o.names, o.ids, names, diags)) {
+      for (const host::Diagnostic& d : diags) std::cerr << d.str() << "\n";
+      return 1;
+    }
+  }
+  uint64_t first = 0, cycle = 0;
+  int lineNo = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++lineNo;
+    if (line.empty()) continue;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("cycle") || !j.contains("event")) {
+      std::cerr << o.log << ":" << lineNo << ": not a line of a monitor log\n";
+      return 1;
+    }
+    const uint64_t c = j["cycle"].get<uint64_t>();
+    const std::string ev = j["event"].get<std::string>();
+    if (!first) first = c;
+    if (c != cycle) {
+      cycle = c;
+      if (o.trace)
+        std::cout << "cycle " << c - first + 1 << "\n";
+      else
+        std::cout << "cycle " << c << "  t " << std::fixed << std::setprecision(4) << j.value("time", 0.0) << " s\n";
+    }
+    const uint32_t id = j.value("id", 0u);
+    if (ev == "result") {
+      std::cout << (o.trace ? "result " : "  result ") << j["value"].get<std::string>() << "\n";
+    } else if (ev == "dropped") {
+      std::cout << (o.trace ? "# " : "  ") << j["value"].get<uint64_t>() << " events dropped\n";
+    } else if (ev == "sense") {
+      const int32_t v = j.value("value", 0);
+      if (o.trace)
+        std::cout << "event sense " << id << " " << v << "\n";
+      else
+        std::cout << "    . sense " << names.sense(id) << " read " << v << "\n";
+    } else if (o.trace) {
+      std::cout << "event " << ev << " " << id << "\n";
+    } else {
+      std::cout << "    . " << ev << " " << names.element(id) << "\n";
+    }
+  }
+  return 0;
+}
+
 }  // namespace
+
+void addReplay(CLI::App& app) {
+  auto o = std::make_shared<ReplayOptions>();
+  CLI::App* r = app.add_subcommand("replay", "Show a monitor log (instinct link monitor --log) as the run it records");
+  r->add_option("log", o->log, "the log (JSON lines)")->required()->check(CLI::ExistingFile);
+  r->add_option("--names", o->names, "names file (PELEM/RACTION/RSENSE lines)")->check(CLI::ExistingFile);
+  r->add_flag("--trace", o->trace,
+              "the lines of instinct run --events (less the world's), cycles numbered from the log's first");
+  r->callback([o] { setExitCode(replay(*o)); });
+}
 
 void addLink(CLI::App& app) {
   auto o = std::make_shared<LinkOptions>();
