@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdarg>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 
@@ -69,7 +70,9 @@ std::unique_ptr<SimRobot> SimRobot::start(const std::string& mcu, const std::str
 }
 
 SimRobot::~SimRobot() {
-  if (avr_) avr_terminate(avr_);
+  if (!avr_) return;
+  avr_terminate(avr_);
+  std::free(avr_);  // avr_terminate frees what the part holds, not the part (simavr 1.6)
 }
 
 uint32_t SimRobot::cyclesPerByte() const {

@@ -6,6 +6,7 @@
 //   instinct link --sim upload PLAN.inst monitor --seconds 5
 //   instinct link --port /dev/ttyACM0 send "D N 12" run
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <deque>
@@ -341,10 +342,11 @@ bool doMonitor(const LinkOptions& o, Session& s) {
       if (e.event == Event::Executed && !v.known(e.id)) unknown.push_back(e.id);
     v.add(c);
     if (log) {
+      const double us = std::round(c.time * 1e6) / 1e6;  // the robot's clock has 4 us ticks
       for (const host::LinkEvent& e : c.events) {
         nlohmann::ordered_json j;
         const bool sense = e.event == Event::Sense;
-        j["time"] = c.time;
+        j["time"] = us;
         j["cycle"] = c.cycle;
         j["event"] = host::eventName(e.event);
         j["id"] = e.id;
@@ -353,7 +355,7 @@ bool doMonitor(const LinkOptions& o, Session& s) {
         log << j.dump() << "\n";
       }
       nlohmann::ordered_json j;
-      j["time"] = c.time;
+      j["time"] = us;
       j["cycle"] = c.cycle;
       j["event"] = c.dropped ? "dropped" : "result";
       j["value"] = c.dropped ? nlohmann::ordered_json(c.droppedEvents)
