@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   instinct::cli::addDia(app);
   instinct::cli::addImage(app);
   instinct::cli::addWorld(app);
+  instinct::cli::addLink(app);
+  instinct::cli::addReplay(app);
   CLI11_PARSE(app, argc, argv);
   return instinct::cli::exitCode();
 }

@@ -13,6 +13,8 @@ void addCheck(CLI::App& app);
 void addDia(CLI::App& app);  // import, export, draw
 void addImage(CLI::App& app);  // a plan's binary image (image.cpp)
 void addWorld(CLI::App& app);  // the Robot World (world.cpp)
+void addLink(CLI::App& app);    // the robot link
+void addReplay(CLI::App& app);  // a monitor log of the link
 
 // The command lines of a plan file as the bench firmware receives them:
 // `//` comments cut, blank lines and names lines (PELEM, RACTION, RSENSE:
