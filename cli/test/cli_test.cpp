@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "instinct/image.h"
+#include "instinct/version.h"
 #include "shell_run.h"
 
 namespace fs = std::filesystem;
@@ -434,4 +437,84 @@ TEST_F(Cli, InfoOnTheMonitorPlanLeniently) {
   EXPECT_NE(r.out.find("highest ID 8\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("8-bit IDs: does not fit (needs --ids 16)"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("warning: unknown command 'HighByte'"), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------- draw --log
+
+// A monitor log (instinct link monitor --log) of kPlan's three cycles under
+// kScenario, as the link writes it: drawn, it colours the plan as the same
+// run on the host does; only the legend's source differs.
+TEST_F(Cli, DrawLogColoursThePlanAsTheRunDoes) {
+  file("p.inst", kPlan);
+  file("s.scenario", kScenario);
+  file("m.jsonl",
+       "{\"time\":0.01,\"cycle\":41,\"event\":\"sense\",\"id\":4,\"name\":\"Light\",\"value\":0}\n"
+       "{\"time\":0.01,\"cycle\":41,\"event\":\"result\",\"value\":\"F\"}\n"
+       "\n"
+       "{\"time\":0.02,\"cycle\":42,\"event\":\"sense\",\"id\":4,\"value\":6}\n"
+       "{\"time\":0.02,\"cycle\":42,\"event\":\"executed\",\"id\":1}\n"
+       "{\"time\":0.02,\"cycle\":42,\"event\":\"executed\",\"id\":2}\n"
+       "{\"time\":0.02,\"cycle\":42,\"event\":\"success\",\"id\":2}\n"
+       "{\"time\":0.02,\"cycle\":42,\"event\":\"success\",\"id\":1}\n"
+       "{\"time\":0.02,\"cycle\":42,\"event\":\"result\",\"value\":\"S\"}\n"
+       "{\"time\":0.03,\"cycle\":43,\"event\":\"sense\",\"id\":4,\"value\":6}\n"
+       "{\"time\":0.03,\"cycle\":43,\"event\":\"executed\",\"id\":1}\n"
+       "{\"time\":0.03,\"cycle\":43,\"event\":\"executed\",\"id\":2}\n"
+       "{\"time\":0.03,\"cycle\":43,\"event\":\"in-progress\",\"id\":2}\n"
+       "{\"time\":0.03,\"cycle\":43,\"event\":\"in-progress\",\"id\":1}\n"
+       "{\"time\":0.03,\"cycle\":43,\"event\":\"result\",\"value\":\"P\"}\n");
+  const Result fromLog = run("draw p.inst --log m.jsonl");
+  const Result fromRun = run("draw p.inst --run s.scenario");
+  ASSERT_EQ(fromLog.status, 0) << fromLog.err;
+  ASSERT_EQ(fromRun.status, 0) << fromRun.err;
+  EXPECT_NE(fromLog.out.find("coverage of m.jsonl (3 cycles)"), std::string::npos) << fromLog.out;
+  std::string expected = fromRun.out;
+  const std::string source = "coverage of s.scenario";
+  ASSERT_NE(expected.find(source), std::string::npos);
+  expected.replace(expected.find(source), source.size(), "coverage of m.jsonl");
+  EXPECT_EQ(fromLog.out, expected);
+  // The same log with no events drawn: nothing coloured as run.
+  EXPECT_NE(run("draw p.inst").out, fromLog.out);
+}
+
+TEST_F(Cli, DrawLogRefusesALineThatIsNotOfALogNamingIt) {
+  file("p.inst", kPlan);
+  file("m.jsonl", "{\"cycle\":1,\"event\":\"executed\",\"id\":1}\n{\"event\":\"executed\"}\n");
+  const Result r = run("draw p.inst --log m.jsonl -o out.svg");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("m.jsonl:2: not a line of a monitor log"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out.svg"));
+  EXPECT_NE(run("draw p.inst --log m.jsonl --run s.scenario").status, 0) << "--log and --run exclude each other";
+}
+
+// ------------------------------------------------------------------ image
+
+// instinct image: the header's array is the image `run --engine image` runs,
+// and --binary writes the same bytes raw.
+TEST_F(Cli, ImageWritesAHeaderAndTheRawBytes) {
+  file("p.inst", kPlan);
+  const Result header = run("image p.inst --name myPlan -o plan_image.h");
+  ASSERT_EQ(header.status, 0) << header.err;
+  const std::string h = readAll(dir_ / "plan_image.h");
+  EXPECT_NE(h.find("const uint8_t myPlan[] INSTINCT_FLASH = {"), std::string::npos) << h;
+  EXPECT_NE(h.find("myPlanWriter[] INSTINCT_FLASH = \"instinct " INSTINCT_VERSION_STRING "\""), std::string::npos) << h;
+  ASSERT_EQ(run("image p.inst --binary -o p.img").status, 0);
+  const std::string bin = readAll(dir_ / "p.img");
+  ASSERT_GE(bin.size(), instinct::kImageHeaderBytes);
+  EXPECT_EQ(bin.substr(0, 2), "IP");
+  EXPECT_EQ(static_cast<uint8_t>(bin[2]), instinct::kImageVersion);
+  EXPECT_EQ(static_cast<uint8_t>(bin[18]), INSTINCT_VERSION_MAJOR);
+  // Every byte of the raw image is in the header's array, in order.
+  std::string hex;
+  for (unsigned char c : bin) {
+    char b[8];
+    std::snprintf(b, sizeof b, "0x%02X,", c);
+    hex += b;
+  }
+  std::string arrayBytes;
+  for (size_t at = h.find("0x"); at != std::string::npos; at = h.find("0x", at + 5)) arrayBytes += h.substr(at, 5);
+  EXPECT_EQ(arrayBytes, hex);
+  const Result bad = run("image p.inst --name 9lives");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("not a C++ identifier"), std::string::npos) << bad.err;
 }

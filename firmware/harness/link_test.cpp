@@ -475,5 +475,12 @@ TEST(RobotLink, TheCommandLineToolPlaysAScenarioAsInstinctRunDoes) {
                                     " monitor --fast --scenario " + scn + " --log " + log + " 2>/dev/null");
   EXPECT_NE(screen.find("dropped 0 events in 0 cycles"), std::string::npos) << screen;
   EXPECT_EQ(output(exe + " replay --trace " + log), run);
+  // Drawn, the log colours the plan as the run on the host does; only the
+  // legend's source differs.
+  std::string drawnRun = output(exe + " draw " + plan + " --run " + scn);
+  const std::string source = "coverage of retries.scenario";
+  ASSERT_NE(drawnRun.find(source), std::string::npos);
+  drawnRun.replace(drawnRun.find(source), source.size(), "coverage of " + fs::path(log).filename().string());
+  EXPECT_EQ(output(exe + " draw " + plan + " --log " + log), drawnRun);
   fs::remove(log);
 }

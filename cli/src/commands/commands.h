@@ -1,5 +1,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +26,14 @@ std::vector<std::string> commandLines(const std::string& text);
 // The binary plan image (image.h) of a plan's text, as the image firmware
 // takes it; empty when the plan does not load.
 std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids);
+
+// Reads a monitor log (instinct link monitor --log: one JSON object a line,
+// each with at least "cycle" and "event"), calling each(object, line number)
+// for every line but blank ones. False, with "FILE:LINE: why" in error, when
+// the file cannot be read or a line is not one of a log (each has then seen
+// the lines before it).
+bool readMonitorLog(const std::string& path, const std::function<void(const nlohmann::json&, int)>& each,
+                    std::string& error);
 
 // The exit status the chosen subcommand set.
 int exitCode();

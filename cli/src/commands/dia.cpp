@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "instinct/host/dia.h"
@@ -101,7 +102,7 @@ int runExport(const ExportOptions& o) {
 }
 
 struct DrawOptions {
-  std::string plan, names, out, run;
+  std::string plan, names, out, run, log;
   bool lenient = false;
   int ids = 0;  // 0: 8-bit when the plan fits, else 16
 };
@@ -121,6 +122,26 @@ bool coverageOf(const DrawOptions& o, host::Coverage& coverage) {
   topt.events = true;
   host::runScenario(target, scenario, topt, [&](const std::string& line) { coverage.addTraceLine(line); });
   return true;
+}
+
+// Counts the events of a monitor log (instinct link monitor --log): what the
+// robot did, drawn as a run on the host is.
+bool coverageOfLog(const std::string& path, host::Coverage& coverage) {
+  coverage.scenario = std::filesystem::path(path).filename().string();
+  uint64_t cycle = 0;
+  bool any = false;
+  std::string error;
+  const bool read = readMonitorLog(path, [&](const nlohmann::json& j, int) {
+    const uint64_t c = j["cycle"].get<uint64_t>();
+    if (!any || c != cycle) coverage.addTraceLine("cycle " + std::to_string(c));
+    any = true;
+    cycle = c;
+    const std::string ev = j["event"].get<std::string>();
+    if (ev != "result" && ev != "dropped" && ev != "sense" && j.contains("id") && j["id"].is_number_unsigned())
+      coverage.addTraceLine("event " + ev + " " + std::to_string(j["id"].get<uint32_t>()));
+  }, error);
+  if (!read) std::cerr << error << "\n";
+  return read;
 }
 
 int runDraw(const DrawOptions& o) {
@@ -148,6 +169,9 @@ int runDraw(const DrawOptions& o) {
       bits = narrow.loadFile(o.plan, o.lenient, ignored) ? 8 : 16;
     }
     if (!(bits == 8 ? coverageOf<uint8_t>(o, coverage) : coverageOf<uint16_t>(o, coverage))) return 1;
+    dopt.coverage = &coverage;
+  } else if (!o.log.empty()) {
+    if (!coverageOfLog(o.log, coverage)) return 1;
     dopt.coverage = &coverage;
   }
   std::string text = host::planDot(p.desc(), names, dopt);
@@ -192,6 +216,9 @@ void addDia(CLI::App& app) {
       ->check(CLI::ExistingFile);
   draw->add_option("--ids", dr->ids, "element ID width for --run: 8 or 16 (default: 8 when the plan fits)")
       ->check(CLI::IsMember({8, 16}));
+  draw->add_option("--log", dr->log, "colour each element by what it did in a monitor log (instinct link monitor --log)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--run");
   draw->add_flag("--lenient", dr->lenient, "skip refused plan lines with a warning, as the 2016 robot did");
   draw->callback([dr] { setExitCode(runDraw(*dr)); });
 }

@@ -410,8 +410,6 @@ struct ReplayOptions {
 };
 
 int replay(const ReplayOptions& o) {
-  std::ifstream in(o.log);
-  if (!in) return fail("cannot read " + o.log), 1;
   host::Names names;
   if (!o.names.empty()) {
     host::Diagnostics diags;
@@ -421,15 +419,8 @@ int replay(const ReplayOptions& o) {
     }
   }
   uint64_t first = 0, cycle = 0;
-  int lineNo = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++lineNo;
-    if (line.empty()) continue;
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.contains("cycle") || !j.contains("event")) {
-      std::cerr << o.log << ":" << lineNo << ": not a line of a monitor log\n";
-      return 1;
-    }
+  std::string error;
+  const bool read = readMonitorLog(o.log, [&](const nlohmann::json& j, int) {
     const uint64_t c = j["cycle"].get<uint64_t>();
     const std::string ev = j["event"].get<std::string>();
     if (!first) first = c;
@@ -456,11 +447,34 @@ int replay(const ReplayOptions& o) {
     } else {
       std::cout << "    . " << ev << " " << names.element(id) << "\n";
     }
-  }
+  }, error);
+  if (!read) return fail(error), 1;
   return 0;
 }
 
 }  // namespace
+
+bool readMonitorLog(const std::string& path, const std::function<void(const nlohmann::json&, int)>& each,
+                    std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = "cannot read " + path;
+    return false;
+  }
+  int lineNo = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++lineNo;
+    if (line.empty()) continue;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("cycle") || !j["cycle"].is_number_unsigned() ||
+        !j.contains("event") || !j["event"].is_string()) {
+      error = path + ":" + std::to_string(lineNo) + ": not a line of a monitor log (a JSON object with cycle and event)";
+      return false;
+    }
+    each(j, lineNo);
+  }
+  return true;
+}
 
 void addReplay(CLI::App& app) {
   auto o = std::make_shared<ReplayOptions>();
