@@ -78,33 +78,41 @@ class Engine {
   using PathDepth = typename Pick<(INSTINCT_MAX_DEPTH > 255), uint16_t, uint8_t>::type;
 
   void sortDrives();
-  template <bool kDrive>
-  // latchByte: set latchBit when released, else clear failClear (the latch
-  // among them) and set failSet.
-  __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit,
-                                                           uint8_t failClear, uint8_t failSet, Kind k, Id i);
-  Status execDrive(Id d);
+  // The released drive and its subtree, inline in runPlan: the cycle then
+  // saves the callee-saved registers once. Out of line it cost a second
+  // prologue every cycle (AVR: +50 cycles on plans/frequency, +30 on R5's
+  // median; a separate out-of-line walk, +40 on the R5 median).
+  __attribute__((always_inline)) inline Status runDrive(Id d);
+  // Reads the releaser at rel (SPEC §3) and returns whether it passes; v is
+  // the value read (0 for TR/FL). latchOf() gives 0 unlatched, 1 latched, 2
+  // latched with the flexible hysteresis (an interrupted drive); it is asked
+  // only for a GT or LT, after the sense is read.
+  template <bool kDrive, class LatchOf>
+  __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t& v);
   Status execAction(Id a);
   Id enterPattern(Id p);
   Status leavePattern(Id p, Status r);
   Id enterCompetence(Id c);
   Status leaveCompetence(Id c, Status r);
-  Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
+  __attribute__((noinline)) Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
-  // Counters and events. They compile to nothing when switched off.
-  __attribute__((always_inline)) void executed(Kind k, Id i) {
-#if INSTINCT_COUNTERS
-    bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
-#endif
-    emit(Event::Executed, k, i);
-  }
-  // Emits the event for result r (SPEC §5 step 4) and counts a success.
+  // Counters and events. They compile to nothing when switched off. An
+  // element's execution is counted with its result: every element executed
+  // in a cycle finishes in it, and the counter is then found once.
+  __attribute__((always_inline)) void executed(Kind k, Id i) { emit(Event::Executed, k, i); }
+  // Counts the execution and a success, then emits the event for result r
+  // (SPEC §5 step 4).
   __attribute__((always_inline)) void finished(Kind k, Id i, Status r) {
-    static const uint8_t kEventOf[4] = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
 #if INSTINCT_COUNTERS
-    if (statusOf(r) == SUCCESS) bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
+    uint8_t* const c = reinterpret_cast<uint8_t*>(&rt_.counter(k, i));
+    bump16(c + offsetof(ElementCounters, executions));
+    if (statusOf(r) == SUCCESS) bump16(c + offsetof(ElementCounters, successes));
 #endif
-    emit(static_cast<Event>(kEventOf[statusOf(r)]), k, i);
+#if INSTINCT_MONITOR
+    if (monitorOn_) emitResult(k, i, r);
+#else
+    (void)k, (void)i, (void)r;
+#endif
   }
   __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
 #if INSTINCT_MONITOR
@@ -122,6 +130,10 @@ class Engine {
 #endif
   }
 #if INSTINCT_MONITOR
+  __attribute__((noinline)) void emitResult(Kind k, Id i, Status r) {
+    static const uint8_t kEventOf[4] INSTINCT_FLASH = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
+    emitSlow(static_cast<Event>(flashByte(kEventOf + statusOf(r))), k, i, 0, 0);
+  }
   // Out of line, so the hot path only tests monitorOn_.
   __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, const uint8_t* rel, int16_t v) {
     if (!((rt_.globalFlags | rt_.monitorFlagsOf(k, i)) & eventBit(e))) return;
@@ -191,50 +203,111 @@ Status Engine<Id, Mem>::runPlan() {
 #endif
   if (rt_.orderDirty) sortDrives();
   const Id* order = rt_.order;
-  DriveRt<Id>* const states = rt_.drives;
   for (Id k = plan_.n(Kind::Drive); k; --k) {
     const Id d = *order++;
-    DriveRt<Id>& s = states[d];
+    DriveRt<Id>& s = rt_.drives[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
+    const uint8_t flags = s.flags;
+    const DriveStatus status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
     const DriveRec<Id>* rec = plan_.drive(d);
-    const DriveStatus status = static_cast<DriveStatus>(s.flags & rtbits::kDriveStatus);
-    bool pass = true;
     // With interval 0 the counter stays 0 and the gate always passes.
-    if (status != DriveStatus::Running && (s.flags & rtbits::kDriveHasInterval)) {
+    bool pass = true;
+    if (status != DriveStatus::Running && (flags & rtbits::kDriveHasInterval)) {
       pass = s.intervalCounter == 0;
       if (pass) s.intervalCounter = rd<Mem>(rec->interval);  // quirk: even if the releaser fails
     }
     if (pass) {
-      driveStatus_ = status;
-      const uint8_t* rel = rec->senseID.b;
-      pass = checkReleaser<true>(rel, s.flags, rtbits::kDriveLatched, rtbits::kDriveLatched, 0, Kind::Drive, d);
-    }
-    if (pass) {
-      // rt_.running names the one RUNNING drive: this one if its status says so.
-      if (status != DriveStatus::Running && rt_.running) {
-        uint8_t& f = states[rt_.running - 1].flags;
-        f = static_cast<uint8_t>((f & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Interrupted));
+      // Step 3: a NOT_RUNNING drive is unlatched first.
+      const auto latchOf = [&]() __attribute__((always_inline)) {
+        return static_cast<uint8_t>(status == DriveStatus::NotRunning || !(flags & rtbits::kDriveLatched) ? 0
+                                    : status == DriveStatus::Interrupted                              ? 2
+                                                                                                      : 1);
+      };
+      int16_t v;
+      pass = checkReleaser<true>(rec->senseID.b, latchOf, v);
+      if (pass) {
+        s.flags = static_cast<uint8_t>(flags | rtbits::kDriveLatched);
+        emitSense(Kind::Drive, d, rec->senseID.b, v);
+        return runDrive(d);
       }
-      const Status r = execDrive(d);
-      if (statusOf(r) == IN_PROGRESS) {
-        s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) |
-                                       static_cast<uint8_t>(DriveStatus::Running));
-        rt_.running = static_cast<Id>(d + 1);
-      } else {
-        s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
-        rt_.running = 0;
-        if (statusOf(r) == SUCCESS && rd<Mem>(rec->rampInterval) != 0 &&
-            s.runtimePriority != s.priority) {
-          s.runtimePriority = s.priority;
-          rt_.orderDirty = 1;
-        }
-      }
-      return r;
+      s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
+      emitSense(Kind::Drive, d, rec->senseID.b, v);
+    } else {
+      s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     }
-    s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     if (status == DriveStatus::Running) rt_.running = 0;
   }
   return FAIL;
+}
+
+// The released drive d: its subtree (SPEC §5-§8), walked without recursion:
+// down through the nodes, each choosing its child element, to an action (or
+// to a node that yields a result at once), then back up, each node turning
+// its child's result into its own. Only the nodes' indices are kept on the
+// way down: a node's chosen element is its `current` slot, which nothing
+// below changes (the plan is acyclic, so a node is on the path once).
+template <class Id, class Mem>
+Status Engine<Id, Mem>::runDrive(Id d) {
+  {
+    const DriveStatus status = static_cast<DriveStatus>(rt_.drives[d].flags & rtbits::kDriveStatus);
+    driveStatus_ = status;
+    // rt_.running names the one RUNNING drive: this one if its status says so.
+    if (status != DriveStatus::Running && rt_.running) {
+      uint8_t& f = rt_.drives[rt_.running - 1].flags;
+      f = static_cast<uint8_t>((f & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Interrupted));
+    }
+  }
+  executed(Kind::Drive, d);
+  Id path[INSTINCT_MAX_DEPTH];
+  PathDepth depth = 0;
+  Id h = static_cast<Id>(rd<Mem>(plan_.drive(d)->child));
+  Status r;
+  for (;;) {
+    const Id nA = plan_.n(Kind::Action);
+    if (h < nA) {
+      r = execAction(h);
+      break;
+    }
+    const Id j = static_cast<Id>(h - nA);
+    const Id nP = plan_.n(Kind::ActionPattern);
+    if (j < nP) {
+      const Id e = enterPattern(j);
+      if (e == kNone) {
+        r = ERROR;
+        break;
+      }
+      executed(Kind::ActionPatternElement, e);
+      h = static_cast<Id>(rd<Mem>(plan_.ape(e)->child));
+    } else {
+      const Id ce = enterCompetence(static_cast<Id>(j - nP));
+      if (ce == kNone) {
+        r = FAIL;
+        break;
+      }
+      executed(Kind::CompetenceElement, ce);
+      h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
+    }
+    path[depth++] = j;
+  }
+  while (depth) {
+    const Id j = path[--depth];
+    const Id nP = plan_.n(Kind::ActionPattern);
+    r = j < nP ? leavePattern(j, r) : leaveCompetence(static_cast<Id>(j - nP), r);
+  }
+  finished(Kind::Drive, d, r);
+  DriveRt<Id>& s = rt_.drives[d];
+  if (statusOf(r) == IN_PROGRESS) {
+    s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Running));
+    rt_.running = static_cast<Id>(d + 1);
+  } else {
+    s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
+    rt_.running = 0;
+    if (statusOf(r) == SUCCESS && rd<Mem>(plan_.drive(d)->rampInterval) != 0 && s.runtimePriority != s.priority) {
+      s.runtimePriority = s.priority;
+      rt_.orderDirty = 1;
+    }
+  }
+  return r;
 }
 
 template <class Id, class Mem>
@@ -281,101 +354,62 @@ inline bool belowRaised(int16_t v, int16_t t, H h) {
 
 // Reads a releaser (SPEC §3) laid out from `rel`: senseID, comparator,
 // senseValue, hysteresis, flexHysteresis (16-bit signed in a drive, ID-wide
-// in a CE). Few values are live across the sense callback, so the frame is
-// small. Emits the Sense event for element i of kind k.
+// in a CE). Inline in its two callers, which keep rel, latch and little else
+// across the sense callback.
 template <class Id, class Mem>
-template <bool kDrive>
-bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, uint8_t& latchByte, uint8_t latchBit, uint8_t failClear,
-                                     uint8_t failSet, Kind k, Id i) {
+template <bool kDrive, class LatchOf>
+bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t& v) {
   const uint8_t cmp = Mem::u8(rel + sizeof(Id));
   if (cmp == CMP_TR || cmp == CMP_FL) {
-    const bool tr = cmp == CMP_TR;
-    latchByte = static_cast<uint8_t>(tr ? (latchByte | latchBit) : ((latchByte & ~failClear) | failSet));
-    emitSense(k, i, rel, 0);
-    return tr;
+    v = 0;
+    return cmp == CMP_TR;
   }
-  const int16_t v = env_.readSense(env_.context, readId<Id, Mem>(rel));
-  // Step 3 (a NOT_RUNNING drive unlatches first) folded into the read: every
-  // path below writes the latch.
-  const bool latched = driveStatus_ != DriveStatus::NotRunning && (latchByte & latchBit);
+  v = env_.readSense(env_.context, readId<Id, Mem>(rel));
   const int16_t t = static_cast<int16_t>(Mem::u16(rel + sizeof(Id) + 1));
   // The hysteresis is read only for a latched GT or LT.
-  const auto hysteresis = [&]() __attribute__((always_inline)) {
+  const auto hysteresis = [&](uint8_t latch) __attribute__((always_inline)) {
     constexpr uint8_t kHysteresisBytes = kDrive ? 2 : sizeof(Id);
     const uint8_t* hf = rel + sizeof(Id) + 3;
-    if (driveStatus_ == DriveStatus::Interrupted) hf += kHysteresisBytes;  // flexible latch
+    if (latch == 2) hf += kHysteresisBytes;  // flexible latch
     using H = typename Pick<kDrive, int16_t, Id>::type;  // a drive's is signed 16-bit, a CE's an unsigned ID
     return kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
   };
-  bool released = false;
   switch (Mem::u8(rel + sizeof(Id))) {
-    case CMP_EQ: released = v == t; break;
-    case CMP_NE: released = v != t; break;
-    case CMP_GT: released = latched ? aboveLowered(v, t, hysteresis()) : v > t; break;
-    case CMP_LT: released = latched ? belowRaised(v, t, hysteresis()) : v < t; break;
-    default: break;  // a bad comparator never releases
+    case CMP_EQ: return v == t;
+    case CMP_NE: return v != t;
+    case CMP_GT: {
+      const uint8_t latch = latchOf();
+      return latch ? aboveLowered(v, t, hysteresis(latch)) : v > t;
+    }
+    case CMP_LT: {
+      const uint8_t latch = latchOf();
+      return latch ? belowRaised(v, t, hysteresis(latch)) : v < t;
+    }
+    default: return false;  // a bad comparator never releases
   }
-  latchByte = static_cast<uint8_t>(released ? (latchByte | latchBit) : ((latchByte & ~failClear) | failSet));
-  emitSense(k, i, rel, v);
-  return released;
 }
 
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce) {
-  // Not released: the nibble becomes NOT_RELEASED, unlatched.
-  constexpr uint8_t kNibble = rtbits::kCEState | rtbits::kCELatched, kNot = static_cast<uint8_t>(CEState::NotReleased);
   const bool high = ce & 1;
-  return checkReleaser<false>(plan_.ce(ce)->senseID.b, rt_.ceFlags[byteOfNibble(ce)],
-                              high ? rtbits::kCELatched << 4 : rtbits::kCELatched, high ? kNibble << 4 : kNibble,
-                              high ? kNot << 4 : kNot, Kind::CompetenceElement, ce);
-}
-
-// One drive's subtree (SPEC §5-§8), walked without recursion: down through
-// the nodes, each choosing its child element, to an action (or to a node
-// that yields a result at once), then back up, each node turning its child's
-// result into its own. Only the nodes' indices are kept on the way down: a
-// node's chosen element is its `current` slot, which nothing below changes
-// (the plan is acyclic, so a node is on the path once).
-template <class Id, class Mem>
-Status Engine<Id, Mem>::execDrive(Id d) {
-  Id path[INSTINCT_MAX_DEPTH];
-  PathDepth depth = 0;
-  const Id nA = plan_.n(Kind::Action);
-  const Id nP = plan_.n(Kind::ActionPattern);
-  executed(Kind::Drive, d);
-  Id h = static_cast<Id>(rd<Mem>(plan_.drive(d)->child));
-  Status r;
-  for (;;) {
-    if (h < nA) {
-      r = execAction(h);
-      break;
-    }
-    const Id j = static_cast<Id>(h - nA);
-    if (j < nP) {
-      const Id e = enterPattern(j);
-      if (e == kNone) {
-        r = ERROR;
-        break;
-      }
-      executed(Kind::ActionPatternElement, e);
-      h = static_cast<Id>(rd<Mem>(plan_.ape(e)->child));
-    } else {
-      const Id ce = enterCompetence(static_cast<Id>(j - nP));
-      if (ce == kNone) {
-        r = FAIL;
-        break;
-      }
-      executed(Kind::CompetenceElement, ce);
-      h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
-    }
-    path[depth++] = j;
-  }
-  while (depth) {
-    const Id j = path[--depth];
-    r = j < nP ? leavePattern(j, r) : leaveCompetence(static_cast<Id>(j - nP), r);
-  }
-  finished(Kind::Drive, d, r);
-  return r;
+  const uint8_t* const rel = plan_.ce(ce)->senseID.b;
+  const auto latchOf = [&]() __attribute__((always_inline)) {
+    if (driveStatus_ == DriveStatus::NotRunning ||
+        !(rt_.ceFlags[byteOfNibble(ce)] & (high ? rtbits::kCELatched << 4 : rtbits::kCELatched)))
+      return static_cast<uint8_t>(0);
+    return static_cast<uint8_t>(driveStatus_ == DriveStatus::Interrupted ? 2 : 1);
+  };
+  int16_t v;
+  const bool released = checkReleaser<false>(rel, latchOf, v);
+  // Released: latched. Not: the nibble becomes NOT_RELEASED, unlatched.
+  constexpr uint8_t kNot = static_cast<uint8_t>(CEState::NotReleased);
+  uint8_t& f = rt_.ceFlags[byteOfNibble(ce)];
+  if (high)
+    f = static_cast<uint8_t>(released ? f | (rtbits::kCELatched << 4) : (f & 0x0F) | (kNot << 4));
+  else
+    f = static_cast<uint8_t>(released ? f | rtbits::kCELatched : (f & 0xF0) | kNot);
+  emitSense(Kind::CompetenceElement, ce, rel, v);
+  return released;
 }
 
 template <class Id, class Mem>
@@ -463,7 +497,6 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
   executed(Kind::Competence, c);
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
-  const bool orMode = isOr(c);
   Id& current = rt_.competenceCurrent[c];
   Id ce = end;
   if (!current) {
@@ -495,11 +528,12 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
       const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
       const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
       if (reflex || releases(ce)) break;
-      Id next = end;
-      if (orMode) {
-        next = findNextCE(first, end, p, false, true);
+      // AND: the focus is lost. OR: a sibling of its group may take it.
+      if (!isOr(c)) {
+        ce = end;
+        break;
       }
-      ce = next;
+      ce = findNextCE(first, end, p, false, true);
       if (ce == end) break;
     }
   }
@@ -532,34 +566,32 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
     }
   }
   finished(Kind::CompetenceElement, ce, r);
+  if (statusOf(r) == IN_PROGRESS) {
+    // The common case under a running drive: `current` already names ce, and
+    // nothing else of the competence is needed.
+    setCEState(ce, CEState::InProgress);
+    finished(Kind::Competence, c, r);
+    return r;
+  }
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
   const bool orMode = isOr(c);
   const Id p = cePriority(ce);
-  switch (statusOf(r)) {
-    case SUCCESS: {
-      setCEState(ce, CEState::Succeeded);
-      const Id next = findNextCE(first, end, orMode ? p + 1u : p, true, false);
+  if (statusOf(r) == SUCCESS) {
+    setCEState(ce, CEState::Succeeded);
+    const Id next = findNextCE(first, end, orMode ? p + 1u : p, true, false);
+    if (next != end) {
+      current = static_cast<Id>(next + 1);
+      r = withStatus(r, IN_PROGRESS);
+    }
+  } else {
+    setCEState(ce, statusOf(r) == FAIL ? CEState::Failed : CEState::Errored);
+    if (orMode) {
+      const Id next = findNextCE(first, end, p, true, true);
       if (next != end) {
         current = static_cast<Id>(next + 1);
-        r = withStatus(r, IN_PROGRESS);
+        r = IN_PROGRESS;  // quirk: bare, the data bits are dropped
       }
-      break;
-    }
-    case IN_PROGRESS:
-      setCEState(ce, CEState::InProgress);
-      current = static_cast<Id>(ce + 1);
-      break;
-    default: {
-      setCEState(ce, statusOf(r) == FAIL ? CEState::Failed : CEState::Errored);
-      if (orMode) {
-        const Id next = findNextCE(first, end, p, true, true);
-        if (next != end) {
-          current = static_cast<Id>(next + 1);
-          r = IN_PROGRESS;  // quirk: bare, the data bits are dropped
-        }
-      }
-      break;
     }
   }
   finished(Kind::Competence, c, r);
