@@ -301,3 +301,35 @@ TEST(Monitor_Counters, WrapAt16Bits) {
   EXPECT_EQ(l.command("D C 10"), "10 3 3");
   EXPECT_EQ(l.command("D C 1"), "1 3 3");
 }
+
+#if INSTINCT_COUNTERS
+// The 2016 planner counted an execution before its executed event and a
+// success before its success event; a monitor that reads the counters (the
+// Robot World's logs print them, WORLD §16.1) sees the event's own count.
+TEST(Monitor_Counters, AnEventSeesItsOwnExecutionAndSuccessCounted) {
+  Loaded<> l(monitored("M G 1 1 1 1 1 1\n"));
+  ScriptWorld w;
+  w.senses[1] = 7;
+  w.senses[2] = 0;
+  w.results[1] = SUCCESS;
+  struct Seen {
+    Planner<uint8_t>* planner;
+    int cycle;
+    int checked;
+  } seen{&l.core(), 0, 0};
+  Monitor m;
+  m.context = &seen;
+  m.onEvent = [](void* c, const MonitorEvent& e) {
+    Seen& s = *static_cast<Seen*>(c);
+    if (e.event == Event::Sense) return;
+    const ElementCounters k = s.planner->counters(e.kind, static_cast<uint8_t>(e.index));
+    EXPECT_EQ(k.executions, s.cycle) << "element " << e.id << ", event " << static_cast<int>(e.event);
+    EXPECT_EQ(k.successes, e.event == Event::Executed ? s.cycle - 1 : s.cycle) << "element " << e.id;
+    ++s.checked;
+  };
+  l.core().setEnv(w.env());
+  l.core().attachMonitor(&m);
+  for (seen.cycle = 1; seen.cycle <= 3; ++seen.cycle) EXPECT_EQ(statusOf(l.core().runPlan()), SUCCESS);
+  EXPECT_EQ(seen.checked, 3 * 8);  // four elements, executed and success each
+}
+#endif

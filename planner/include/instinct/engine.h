@@ -96,17 +96,20 @@ class Engine {
   Status leaveCompetence(Id c, Status r);
   __attribute__((noinline)) Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
-  // Counters and events. They compile to nothing when switched off. An
-  // element's execution is counted with its result: every element executed
-  // in a cycle finishes in it, and the counter is then found once.
-  __attribute__((always_inline)) void executed(Kind k, Id i) { emit(Event::Executed, k, i); }
-  // Counts the execution and a success, then emits the event for result r
-  // (SPEC §5 step 4).
+  // Counters and events. They compile to nothing when switched off. The
+  // execution is counted before its event, as the 2016 planner counted it:
+  // a monitor that reads the counters (the Robot World's log, WORLD §16.1)
+  // sees this execution counted.
+  __attribute__((always_inline)) void executed(Kind k, Id i) {
+#if INSTINCT_COUNTERS
+    bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
+#endif
+    emit(Event::Executed, k, i);
+  }
+  // Counts a success, then emits the event for result r (SPEC §5 step 4).
   __attribute__((always_inline)) void finished(Kind k, Id i, Status r) {
 #if INSTINCT_COUNTERS
-    uint8_t* const c = reinterpret_cast<uint8_t*>(&rt_.counter(k, i));
-    bump16(c + offsetof(ElementCounters, executions));
-    if (statusOf(r) == SUCCESS) bump16(c + offsetof(ElementCounters, successes));
+    if (statusOf(r) == SUCCESS) bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
 #endif
 #if INSTINCT_MONITOR
     if (monitorOn_) emitResult(k, i, r);
