@@ -1,15 +1,7 @@
 # package.cmake_consumer (see CMakeLists.txt). Run as
 #   cmake -DBUILD_DIR= -DWORK_DIR= -DCONSUMER_DIR= -DCXX= -DPKG_CONFIG= -DVERSION= -P consumer_test.cmake
 
-# run(<what> COMMAND...): runs a command, stops the test when it fails, and
-# leaves its output in `out`.
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${o}\n${e}")
-  endif()
-  set(out "${o}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
 
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)

@@ -1,13 +1,7 @@
 # package.deb (see CMakeLists.txt). Run as
 #   cmake -DBUILD_DIR= -DWORK_DIR= -DCPACK= -DDPKG= -DDPKG_DEB= -DTOOL= -DVERSION= -P deb_test.cmake
 
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${o}\n${e}")
-  endif()
-  set(out "${o}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
 
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
