@@ -363,9 +363,10 @@ void sendSync(uint32_t now) {
 void runCycle(uint32_t now) {
   GPIOR1 = fwproto::kMarkLoad;  // the whole cycle, frame and all
   ++cycleNumber;
-  if (syncDue || cycleNumber % fwlink::kSyncEvery == 0 ||
-      now - lastFrameTicks >= (1ul << (15 + fwlink::kCycleTimeShift)))
-    syncDue = true;
+  // Due until a sync frame is queued: one that finds the line full is sent
+  // with a later cycle.
+  syncDue = syncDue || cycleNumber % fwlink::kSyncEvery == 0 ||
+            now - lastFrameTicks >= (1ul << (15 + fwlink::kCycleTimeShift));
   if (syncDue) sendSync(now);
   cycleLen = fwlink::kCycleHeader;
   cycleEvents = 0;
