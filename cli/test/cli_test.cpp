@@ -171,7 +171,7 @@ TEST_F(Cli, RefusedPlanGoesToStderrAndPrintsNoTrace) {
                                 "A E 3 2 4 300 0 0 4 0 0 0\n"
                                 "A A 4 1 0\n"
                                 "A D 1 2 10 0 0 4 0 0 0 0 0 0\n");
-  const Result r = run("run bad.inst --scenario " + file("s.scenario", kScenario));
+  const Result r = run("run bad.inst --ids 8 --scenario " + file("s.scenario", kScenario));
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err,
@@ -179,6 +179,32 @@ TEST_F(Cli, RefusedPlanGoesToStderrAndPrintsNoTrace) {
             "bad.inst:2: A C 2: the competence has no competence elements\n"
             "bad.inst: note: the plan loads with 16-bit IDs; try --ids 16\n");
   (void)plan;
+}
+
+// Without --ids, a plan that only 16-bit IDs hold runs with them, saying so,
+// and gives the trace `--ids 16` gives.
+TEST_F(Cli, WithoutIdsAPlanPast255RunsWithSixteenBitIds) {
+  file("wide.inst",
+       "R I 0 0 1 1 1 1\n"
+       "A C 2 0\n"
+       "A E 3 2 4 300 0 0 4 0 0 0\n"
+       "A A 4 1 0\n"
+       "A D 1 2 10 0 0 4 0 0 0 0 0 0\n");
+  file("s.scenario", kScenario);
+  const Result pick = run("run wide.inst --scenario s.scenario");
+  const Result wide = run("run wide.inst --scenario s.scenario --ids 16");
+  ASSERT_EQ(pick.status, 0) << pick.err;
+  EXPECT_EQ(pick.out, wide.out);
+  EXPECT_NE(pick.out.find("cycle"), std::string::npos);
+  EXPECT_EQ(pick.err, "instinct run: wide.inst needs 16-bit IDs (highest ID 4, 4 elements): running it with --ids 16\n");
+  const Result bench = run("bench wide.inst --scenario s.scenario --format json --repeat 1");
+  ASSERT_EQ(bench.status, 0) << bench.err;
+  EXPECT_NE(bench.out.find("\"ids\": 16"), std::string::npos) << bench.out;
+  // A plan 8-bit IDs hold keeps them.
+  const Result narrow = run("bench " + file("p.inst", kPlan) + " --scenario s.scenario --format json --repeat 1");
+  ASSERT_EQ(narrow.status, 0) << narrow.err;
+  EXPECT_NE(narrow.out.find("\"ids\": 8"), std::string::npos) << narrow.out;
+  EXPECT_EQ(narrow.err, "");
 }
 
 TEST_F(Cli, NoSixteenBitHintWhenThatWouldFailToo) {
@@ -261,7 +287,7 @@ TEST_F(Cli, SixteenBitIdsForTheMonitorPlan) {
   const std::string plan = shellQuote(corpus("robotworld/DiaMonitorPlan3.inst"));
   const std::string shown = corpus("robotworld/DiaMonitorPlan3.inst");
   // 8-bit: the drive's priority 600 does not fit, even leniently.
-  const Result r8 = run("run " + plan + " --scenario s.scenario --lenient");
+  const Result r8 = run("run " + plan + " --scenario s.scenario --lenient --ids 8");
   EXPECT_NE(r8.status, 0);
   EXPECT_EQ(r8.out, "");
   EXPECT_NE(r8.err.find(shown + ":56:14: warning: A D: priority 600 does not fit an 8-bit ID (0..255) (line skipped)"),

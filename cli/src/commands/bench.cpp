@@ -49,7 +49,7 @@ struct BenchOptions {
   std::string plan;
   std::vector<std::string> scenarios;
   std::string target = "host";
-  int ids = 8;
+  int ids = 0;  // 0: 8 when the plan fits 8-bit IDs, else 16 (idsFor)
   std::string engine = "core";
   std::string format = "text";
   std::string firmware = INSTINCT_FIRMWARE_DIR;
@@ -681,7 +681,7 @@ void addBench(CLI::App& app) {
       ->check(CLI::ExistingFile);
   b->add_option("--target", o->target, "host, atmega2560 or atmega328p")
       ->check(CLI::IsMember({"host", "atmega2560", "atmega328p"}));
-  b->add_option("--ids", o->ids, "element ID width: 8 or 16")->check(CLI::IsMember({8, 16}));
+  b->add_option("--ids", o->ids, "element ID width: 8 or 16 (default: 8 when the plan fits, else 16)")->check(CLI::IsMember({8, 16}));
   b->add_option("--engine", o->engine, "core (plan built in RAM from text commands) or image (binary image)")
       ->check(CLI::IsMember({"core", "image"}));
   b->add_option("--format", o->format, "text or json")->check(CLI::IsMember({"text", "json"}));
@@ -694,7 +694,10 @@ void addBench(CLI::App& app) {
   b->add_option("--profile-addresses", o->profileAddresses,
                  "AVR: write the cycles of each instruction address (hex), by phase, to this file, to read "
                  "against avr-objdump -d");
-  b->callback([o] { setExitCode(o->ids == 8 ? bench<uint8_t>(*o) : bench<uint16_t>(*o)); });
+  b->callback([o] {
+    o->ids = idsFor(o->plan, false, o->ids, "instinct bench");
+    setExitCode(o->ids == 8 ? bench<uint8_t>(*o) : bench<uint16_t>(*o));
+  });
 }
 
 }  // namespace instinct::cli

@@ -35,6 +35,12 @@ std::vector<uint8_t> planImageOf(const std::string& text, const std::string& fil
 bool readMonitorLog(const std::string& path, const std::function<void(const nlohmann::json&, int)>& each,
                     std::string& error);
 
+// The ID width a command runs a plan with: `given` when the user chose one
+// (8 or 16), else (0) 8 when the plan loads with 8-bit IDs and 16 when only
+// 16-bit IDs hold it, which `who` then says on standard error, so a plan
+// numbered past 255 runs without a page of refusals.
+int idsFor(const std::string& plan, bool lenient, int given, const char* who);
+
 // The exit status the chosen subcommand set.
 int exitCode();
 void setExitCode(int code);

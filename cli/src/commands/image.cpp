@@ -18,7 +18,7 @@ namespace {
 
 struct ImageOptions {
   std::string plan, out, name = "planImage";
-  int ids = 8;
+  int ids = 0;  // 0: 8 when the plan fits 8-bit IDs, else 16 (idsFor)
   bool binary = false;
 };
 
@@ -92,11 +92,14 @@ void addImage(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("image", "Write a plan's binary image (image.h): a C++ header for flash (PROGMEM), or the bytes");
   cmd->add_option("plan", o->plan, "plan file (.inst)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--ids", o->ids, "element ID width: 8 or 16")->check(CLI::IsMember({8, 16}));
+  cmd->add_option("--ids", o->ids, "element ID width: 8 or 16 (default: 8 when the plan fits, else 16)")->check(CLI::IsMember({8, 16}));
   cmd->add_option("--name", o->name, "name of the array in the header (default planImage)");
   cmd->add_flag("--binary", o->binary, "write the image's bytes instead of a header");
   cmd->add_option("-o,--output", o->out, "file to write (default: standard output)");
-  cmd->callback([o] { setExitCode(image(*o)); });
+  cmd->callback([o] {
+    o->ids = idsFor(o->plan, false, o->ids, "instinct image");
+    setExitCode(image(*o));
+  });
 }
 
 }  // namespace instinct::cli

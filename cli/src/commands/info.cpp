@@ -74,6 +74,22 @@ int infoJson(const InfoOptions& o, const host::PlanDesc& plan, uint16_t highestI
   return 0;
 }
 
+}  // namespace
+
+int idsFor(const std::string& plan, bool lenient, int given, const char* who) {
+  if (given) return given;
+  host::HostPlanner<uint8_t> narrow;
+  host::Diagnostics ignored;
+  if (narrow.loadFile(plan, lenient, ignored)) return 8;
+  host::HostPlanner<uint16_t> wide;
+  if (!wide.loadFile(plan, lenient, ignored)) return 8;  // refused either way: the 8-bit load says why
+  std::cerr << who << ": " << plan << " needs 16-bit IDs (highest ID " << wide.core().highestId() << ", "
+            << Runtime<uint16_t>::total(wide.core().counts()) << " elements): running it with --ids 16\n";
+  return 16;
+}
+
+namespace {
+
 int info(const InfoOptions& o) {
   // Load with 16-bit IDs, which holds every plan; say whether 8 bits would.
   host::Diagnostics diags16, diags8;

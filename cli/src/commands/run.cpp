@@ -15,7 +15,7 @@ namespace {
 
 struct RunOptions {
   std::string plan, scenario, names;
-  int ids = 8;
+  int ids = 0;  // 0: 8 when the plan fits 8-bit IDs, else 16 (idsFor)
   bool events = false, lenient = false, pretty = false;
   std::string engine = "core";
 };
@@ -139,7 +139,7 @@ void addRun(CLI::App& app) {
   run->add_option("--scenario", o->scenario, "scenario file (sense/action/timers/cycle directives)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--ids", o->ids, "element ID width: 8 or 16")->check(CLI::IsMember({8, 16}));
+  run->add_option("--ids", o->ids, "element ID width: 8 or 16 (default: 8 when the plan fits, else 16)")->check(CLI::IsMember({8, 16}));
   run->add_flag("--events", o->events, "attach a monitor with every global flag set; add the event lines");
   run->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning, as the 2016 robot did");
   run->add_flag("--pretty", o->pretty, "print the run for a person: names, drive states");
@@ -148,7 +148,10 @@ void addRun(CLI::App& app) {
   run->add_option("--engine", o->engine,
                   "what runs the plan: core (plan in RAM), image (binary image) or model (the reference model)")
       ->check(CLI::IsMember({"core", "image", "model"}));
-  run->callback([o] { setExitCode(o->ids == 8 ? runWith<uint8_t>(*o) : runWith<uint16_t>(*o)); });
+  run->callback([o] {
+    o->ids = idsFor(o->plan, o->lenient, o->ids, "instinct run");
+    setExitCode(o->ids == 8 ? runWith<uint8_t>(*o) : runWith<uint16_t>(*o));
+  });
 }
 
 }  // namespace instinct::cli
