@@ -16,8 +16,8 @@ struct Output {
 // A command split into its letters and numeric fields. group == 0 means the
 // line holds nothing to do (blank, comment only, or a names line). As
 // parseCommand fills it, every field is in v and col; runCommand on a
-// Planner parses an `A` command into the plan's record instead, and keeps
-// only col[0] (v then holds where the record is).
+// Planner parses an `A` command's fields into the plan's record instead
+// (addFromText), and they are not here.
 struct ParsedCommand {
   char group = 0;
   char letter = 0;
@@ -74,17 +74,22 @@ namespace detail {
 constexpr char kKindLetters[] INSTINCT_FLASH = "APCELD";
 }  // namespace detail
 
+namespace detail {
+// Kind + 1 of each letter from 'A' to 'P', 0 for none: one table read, where
+// a switch took 17 cycles on AVR.
+constexpr uint8_t kKindOfLetter[16] INSTINCT_FLASH = {1, 0, 3, 6, 4, 0, 0, 0, 0, 0, 0, 5, 0, 0, 0, 2};
+__attribute__((always_inline)) inline uint8_t kindOfLetterPlus1(char letter) {
+  const uint8_t i = static_cast<uint8_t>(letter - 'A');
+  return i < 16 ? flashByte(kKindOfLetter + i) : 0;
+}
+}  // namespace detail
+
 // The element kind an `A` command letter adds.
 inline bool kindOfLetter(char letter, Kind& k) {
-  switch (letter) {
-    case 'D': k = Kind::Drive; return true;
-    case 'C': k = Kind::Competence; return true;
-    case 'A': k = Kind::Action; return true;
-    case 'P': k = Kind::ActionPattern; return true;
-    case 'E': k = Kind::CompetenceElement; return true;
-    case 'L': k = Kind::ActionPatternElement; return true;
-    default: return false;
-  }
+  const uint8_t v = detail::kindOfLetterPlus1(letter);
+  if (!v) return false;
+  k = static_cast<Kind>(v - 1);
+  return true;
 }
 inline char letterOfKind(Kind k) { return static_cast<char>(flashByte(detail::kKindLetters + kindIndex(k))); }
 
@@ -146,11 +151,12 @@ __attribute__((noinline)) inline CommandResult refusalIn(Refusal r, uint8_t fiel
 
 // The fields of a command, spec giving their types, from p; s is the line,
 // for columns. With `record`, each goes to out as the bytes of its record
-// field (fieldWidth), except a parent; otherwise each goes to out as a
-// uint16_t (pc.v), and its column to col unless col is null. A success has no
-// field or column to name, so it returns in them the number of fields read
-// and the parent read. Out of line and with few live values, so that they
-// stay in registers on AVR, and all in registers: no frame.
+// field (fieldWidth), except a parent, and nowhere when out is null (an
+// `A` command with no room, read for its refusal); otherwise each goes to out
+// as a uint16_t (pc.v), and its column to col unless col is null. A success
+// has no field or column to name, so it returns in them the number of fields
+// read and the parent read. Out of line and with few live values, so that
+// they stay in registers on AVR, and all in registers: no frame.
 template <class Id>
 __attribute__((noinline)) CommandResult scanFields(const char* p, const char* const limit, const char* spec, uint8_t* out,
                                                    bool record, const char* const s, uint16_t* col) {
@@ -211,7 +217,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
       out += sizeof v;
     } else if (type == 'p') {
       parent = v;
-    } else {
+    } else if (out) {
       *out++ = static_cast<uint8_t>(v);
       if (max > 255) *out++ = static_cast<uint8_t>(v >> 8);
     }
@@ -219,12 +225,12 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
 }
 
 // The scanner behind parseCommand and runCommand: the command's words, then
-// its fields (scanFields). Given a planner (runCommand), an `A` command's
-// fields go straight into the planner's next free record: no per-field
-// array to fill and copy again, and only field 1's column kept. One
-// instantiation serves both, as the core's flash is budgeted.
+// its fields (scanFields). For runCommand on a Planner (atFields), an `A`
+// command stops after its words: its fields go straight into the plan's
+// next free record (addFromText), and the success's column is where they
+// start. One instantiation serves both, as the core's flash is budgeted.
 template <class Id>
-__attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, ParsedCommand& pc, Planner<Id>* t) {
+__attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, ParsedCommand& pc, bool atFields) {
   pc.group = 0;
   pc.letter = 0;
   pc.n = 0;
@@ -267,27 +273,20 @@ __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, P
   else
     spec = commandSpec(group, letter);
   if (!spec) return unknown;
-  // Record bytes go to the sink's slot; with no room left, to pc.v, as the
-  // command is refused (NoRoom) once its fields have passed. Other commands'
-  // fields go to pc.v, 16 bits each.
-  const bool record = t && group == 'A';
-  uint8_t* out = reinterpret_cast<uint8_t*>(pc.v);
-  uint8_t* const slot = record ? t->nextRecord(kind) : nullptr;
-  if (slot) out = slot;
+  if (atFields && group == 'A') {
+    pc.group = group;
+    pc.kind = kind;
+    return CommandResult{Refusal::None, 0, static_cast<uint16_t>(p - s + 1)};
+  }
   p = blanksFrom(p, limit);
   pc.col[0] = static_cast<uint16_t>(p - s + 1);
-  const CommandResult r = scanFields<Id>(p, limit, spec, out, record, s, t ? nullptr : pc.col);
+  const CommandResult r = scanFields<Id>(p, limit, spec, reinterpret_cast<uint8_t*>(pc.v), false, s, pc.col);
   if (!r.ok()) return r;
   pc.n = r.field;
   pc.group = group;
   pc.letter = letter;
   pc.kind = kind;
-  if (!record) return CommandResult();
-  // pc.v holds no fields here (or only scratch, with no room): it takes the
-  // record they went to, and the parent comes back as the column of this
-  // success, for runCommand to add the element. Nothing of this on the stack.
-  __builtin_memcpy(pc.v, &slot, sizeof slot);
-  return CommandResult{Refusal::None, 0, r.column};
+  return CommandResult();
 }
 
 }  // namespace detail
@@ -297,7 +296,7 @@ __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, P
 // handled here; a refusal names the field and its column.
 template <class Id>
 CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
-  return detail::scanCommand<Id>(s, len, pc, nullptr);
+  return detail::scanCommand<Id>(s, len, pc, false);
 }
 
 namespace detail {
@@ -463,21 +462,55 @@ CommandResult runCommand(Target& t, const char* line, size_t len, const Output* 
   return executeCommand(t, pc, out);
 }
 
+namespace detail {
+
+// The `A` command of kind `kind` in line, its fields from p (past its words)
+// and its command letter at column `column`: the fields go straight into
+// the kind's next free record, which holds nothing until the command is
+// accepted (Planner::addRecord), so a refused command still changes
+// nothing. With no room the fields are still read: a bad one is named
+// before the missing room.
+template <class Id>
+__attribute__((noinline)) CommandResult addFromText(Planner<Id>& t, const char* line, const char* p, const char* limit,
+                                                    Kind kind, uint16_t column) {
+  uint8_t* const slot = t.nextRecord(kind);
+  const CommandResult r = scanFields<Id>(p, limit, fieldSpec(kind), slot, true, line, nullptr);
+  if (!r.ok()) return r;
+  if (!slot) return CommandResult{Refusal::NoRoom, 0, column};
+  const Refusal a = t.addRecord(kind, slot, r.column);
+  if (a == Refusal::None) return CommandResult();
+  // A duplicate ID: field 1, where the first field starts.
+  return CommandResult{a, 1, static_cast<uint16_t>(blanksFrom(p, limit) - line + 1)};
+}
+
+// runCommand on a Planner, every line but those it adds at once.
+template <class Id>
+__attribute__((noinline)) CommandResult runAnyCommand(Planner<Id>& t, const char* line, size_t len, const Output* out) {
+  ParsedCommand pc;
+  const CommandResult r = scanCommand<Id>(line, len, pc, true);
+  if (!r.ok()) return r;
+  if (pc.group == 'A') return addFromText(t, line, line + r.column - 1, line + len, pc.kind, pc.commandColumn);
+  return executeOther(t, pc, out);
+}
+
+}  // namespace detail
+
 // The same on a Planner, as a robot loads its plan: an `A` command is parsed
-// straight into the plan's next free record, which holds nothing until the
-// command is accepted (Planner::addRecord), so a refused command still
-// changes nothing.
+// straight into the plan's next free record (addFromText). A line that
+// starts as a plan file writes it, `PLAN A x ` or `A x ` with one space each
+// and x a kind letter, goes there at once: what scanCommand makes of such a
+// start, told in a few compares, where its word tests cost more than all
+// the fields of a short line.
 template <class Id>
 CommandResult runCommand(Planner<Id>& t, const char* line, size_t len, const Output* out = nullptr) {
-  ParsedCommand pc;
-  const CommandResult r = detail::scanCommand<Id>(line, len, pc, &t);
-  if (!r.ok()) return r;
-  if (pc.group == 'A') {
-    uint8_t* record;
-    __builtin_memcpy(&record, pc.v, sizeof record);
-    return detail::added(pc, t.addRecord(pc.kind, record, r.column));
+  const char* p = line;
+  if (len >= 4) {
+    if (p[0] == 'P' && len >= 9 && p[1] == 'L' && p[2] == 'A' && p[3] == 'N' && p[4] == ' ') p += 5;
+    if (p[0] == 'A' && p[1] == ' ' && p[3] == ' ')
+      if (const uint8_t k = detail::kindOfLetterPlus1(p[2]))
+        return detail::addFromText(t, line, p + 4, line + len, static_cast<Kind>(k - 1), static_cast<uint16_t>(p - line + 1));
   }
-  return detail::executeOther(t, pc, out);
+  return detail::runAnyCommand(t, line, len, out);
 }
 
 }  // namespace instinct
