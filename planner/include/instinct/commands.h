@@ -125,15 +125,15 @@ __attribute__((noinline)) inline const char* blanksFrom(const char* p, const cha
 // (b 2, c 3, i 9, n 14, p 16, r 18, s 19, u 21): one table read where a
 // chain of compares stood. A byte holds it: every largest value but the
 // flag's (1) ends in 0xFF, so the table holds its high byte, 0 for 255 and
-// 1 for the flag. A largest value above 255 also means a field two bytes
-// wide in its record (fieldWidth).
+// 1 for the flag, and a value is above it when its high byte is. A high
+// byte of 2 or more also means a field two bytes wide in its record
+// (fieldWidth).
 template <class Id>
 struct FieldMax {
-  static uint16_t of(char type) {
+  static uint8_t high(char type) {
     constexpr uint8_t kId = IdTraits<Id>::kMax >> 8;
     static const uint8_t kHigh[22] INSTINCT_FLASH = {0, 0, 1, 0, 0, 0, 0, 0, 0, kId, 0, 0, 0, 0, kId, 0, kId, 0, kId, 0x7F, 0, 0xFF};
-    const uint8_t h = flashByte(kHigh + (static_cast<uint8_t>(type) & 31));
-    return h == 1 ? 1 : static_cast<uint16_t>((h << 8) | 0xFF);
+    return flashByte(kHigh + (static_cast<uint8_t>(type) & 31));
   }
 };
 
@@ -161,9 +161,8 @@ template <class Id>
 __attribute__((noinline)) CommandResult scanFields(const char* p, const char* const limit, const char* spec, uint8_t* out,
                                                    bool record, const char* const s, uint16_t* col) {
   uint16_t parent = 0;
-  for (uint8_t f = 0;; ++f) {
-    const char type = static_cast<char>(flashByte(spec + f));
-    const uint8_t field = static_cast<uint8_t>(f + 1);
+  for (uint8_t field = 1;; ++field) {
+    const char type = static_cast<char>(flashByte(spec++));
     char c;
     while (isBlank(c = at(p, limit))) ++p;
     uint8_t d = static_cast<uint8_t>(c - '0');
@@ -171,7 +170,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
     if (d > 9) {  // not a digit: the end of the text, a sign, or no number
       if (endsText(c, p, limit)) {
         if (type) return refusalAt(Refusal::MissingField, field, s, p);
-        return CommandResult{Refusal::None, f, parent};
+        return CommandResult{Refusal::None, static_cast<uint8_t>(field - 1), parent};
       }
       if (!type) return refusalAt(Refusal::ExtraField, field, s, p);
       if (c != '-') return refusalAt(Refusal::NotANumber, field, s, p);
@@ -181,7 +180,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
     } else if (!type) {
       return refusalAt(Refusal::ExtraField, field, s, p);
     }
-    if (col) col[f] = static_cast<uint16_t>(p - negative - s + 1);
+    if (col) col[field - 1] = static_cast<uint16_t>(p - negative - s + 1);
     uint16_t v = d;
     bool big = false;  // beyond 65535
     for (;;) {
@@ -202,16 +201,15 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
       ++p;  // the usual one blank after a field, passed here rather than read again
     else if (!endsWord(c, p, limit))
       return refusalIn(Refusal::NotANumber, field, s, p);
-    uint16_t max = FieldMax<Id>::of(type);
-    if (negative) {  // rare: only signed fields take a sign, and -0 anywhere
-      if (type == 's')
-        max = 32768;
-      else if (v)
-        big = true;
+    const uint8_t high = FieldMax<Id>::high(type);
+    if (negative) {  // rare: only signed fields take a sign (to -32768), and -0 anywhere
+      if (type == 's' ? v > 32768 : v != 0) big = true;
+      v = static_cast<uint16_t>(-v);
+    } else if (high == 1 ? v > 1 : static_cast<uint8_t>(v >> 8) > high) {
+      big = true;
     }
     // p - 1 is in the field: its last digit, or the blank just passed.
-    if (big || v > max || (type == 'i' && v == 0)) return refusalIn(Refusal::OutOfRange, field, s, p - 1);
-    if (negative) v = static_cast<uint16_t>(-v);
+    if (big || (type == 'i' && v == 0)) return refusalIn(Refusal::OutOfRange, field, s, p - 1);
     if (!record) {
       __builtin_memcpy(out, &v, sizeof v);  // pc.v[f]
       out += sizeof v;
@@ -219,7 +217,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
       parent = v;
     } else if (out) {
       *out++ = static_cast<uint8_t>(v);
-      if (max > 255) *out++ = static_cast<uint8_t>(v >> 8);
+      if (high > 1) *out++ = static_cast<uint8_t>(v >> 8);
     }
   }
 }
