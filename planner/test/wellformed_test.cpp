@@ -514,3 +514,59 @@ TEST(Wellformed_Recheck, ClearingThePlanStopsIt) {
   EXPECT_EQ(rig.planner().runPlan(), SUCCESS);
   EXPECT_EQ(rig.actions, (std::vector<uint16_t>{7, 9}));
 }
+
+// ------------------------------------------- 16-bit IDs: the check's table
+
+// IDs above 255 whose low bytes, and so hash slots, collide: the check's
+// 16-bit table (planner.h, Lookup) tells them apart, finds each kind, and
+// the duplicate test tells an ID from others with its low byte.
+TEST(Wellformed_Ids16, CollidingIdsResolve) {
+  Rig<uint16_t> rig;
+  rig.build({"R I 1 2 1 2 1 3", "A D 257 513 600 0 0 4 0 0 0 0 0 0", "A C 513 0", "A E 769 513 1025 300 0 0 4 0 0 0",
+             "A E 1281 513 1537 200 0 0 4 0 0 0", "A A 1025 7 0", "A A 1537 8 0", "A P 1793", "A L 2049 1793 2305 1",
+             "A L 2306 1793 1025 2", "A A 2305 9 0"});
+  EXPECT_TRUE(rig.check());
+  EXPECT_EQ(rig.reported(), Problems{});
+  EXPECT_NE(rig.planner().runPlan(), ERROR);
+  EXPECT_EQ(rig.actions, (std::vector<uint16_t>{7}));  // the higher CE's action
+}
+
+TEST(Wellformed_Ids16, ProblemsWithCollidingIdsAreReportedAsWith8Bits) {
+  Rig<uint16_t> rig;
+  rig.build({"R I 1 3 1 3 1 1", "A D 257 769 600 0 0 4 0 0 0 0 0 0",  // child is a CE
+             "A C 513 0", "A E 769 513 1025 300 0 0 4 0 0 0",
+             "A E 1281 1025 1025 200 0 0 4 0 0 0",  // parent is an Action
+             "A E 1537 2049 1025 100 0 0 4 0 0 0",  // parent is no element (its low byte is in use)
+             "A A 1025 7 0", "A P 1793",
+             "A L 2305 1793 60001 1",  // child is no element
+             "A L 2561 1793 1025 2", "A L 2817 513 1025 3"});  // parent is a Competence
+  EXPECT_EQ(rig.problems(), (Problems{"MissingChild APE 2305 field 3 ref 60001", "MissingParent CE 1537 field 2 ref 2049",
+                                      "WrongChildKind D 257 field 2 ref 769", "WrongParentKind APE 2817 field 2 ref 513",
+                                      "WrongParentKind CE 1281 field 2 ref 1025"}));
+}
+
+TEST(Wellformed_Ids16, DuplicateIdsAboveAByteAreRefused) {
+  Rig<uint16_t> rig;
+  rig.build({"R I 0 0 0 0 1 4", "A A 1000 7 0", "A A 2000 8 0", "A D 3000 1000 600 0 0 4 0 0 0 0 0 0"});
+  EXPECT_FALSE(rig.add("A A 2000 9 0"));      // below the highest, its low byte in use
+  EXPECT_FALSE(rig.add("A P 1000"));          // another kind
+  EXPECT_TRUE(rig.add("A A 1256 9 0"));       // 1000's low byte, but not in use
+  EXPECT_FALSE(rig.add("A A 1256 9 0"));
+  EXPECT_EQ(rig.planner().counts()[Kind::Action], 3);
+  EXPECT_TRUE(rig.check());
+  ASSERT_TRUE(rig.add("R C"));
+  ASSERT_TRUE(rig.add("R I 0 0 0 0 1 1"));
+  EXPECT_TRUE(rig.add("A A 2000 8 0"));  // R C forgot the IDs
+}
+
+// A plan with more elements than the table takes is checked by searching
+// the plan, with the same outcome.
+TEST(Wellformed_Ids16, APlanTooLargeForTheTableIsCheckedToo) {
+  Rig<uint16_t> rig;
+  const int n = INSTINCT_CHECK_SLOTS;  // more than 4/5 of the slots
+  ASSERT_TRUE(rig.add(("R I 0 0 0 0 2 " + std::to_string(n)).c_str()));
+  for (int i = 0; i < n; ++i) ASSERT_TRUE(rig.add(("A A " + std::to_string(300 + i) + " 7 0").c_str()));
+  ASSERT_TRUE(rig.add("A D 1 300 600 0 0 4 0 0 0 0 0 0"));
+  ASSERT_TRUE(rig.add("A D 2 299 500 0 0 4 0 0 0 0 0 0"));
+  EXPECT_EQ(rig.problems(), Problems{"MissingChild D 2 field 2 ref 299"});
+}

@@ -20,6 +20,17 @@
 #endif
 #endif
 
+// With 16-bit IDs and no directory, the check looks IDs up in a table on
+// the stack of 2 bytes a slot, for plans of up to 4/5 this many elements
+// (Planner::Lookup); larger plans it searches.
+#ifndef INSTINCT_CHECK_SLOTS
+#if defined(__AVR__)
+#define INSTINCT_CHECK_SLOTS 256
+#else
+#define INSTINCT_CHECK_SLOTS 4096
+#endif
+#endif
+
 namespace instinct {
 
 // Why a command or an add was refused. None means accepted.
@@ -56,14 +67,30 @@ struct PlannerConfig {
 };
 
 // The IDs in use, for the duplicate check of every `A` command: a bitmap
-// with 8-bit IDs (32 bytes); with 16-bit IDs the plan is searched instead.
-// The bitmap also bounds the IDs in use, for the size of the check's lookup table.
+// with 8-bit IDs (32 bytes); with 16-bit IDs the plan is searched, but only
+// when the ID may be in use: not above every ID in use (`highest`, as plan
+// files mostly number their elements upwards) and its low byte's bit set
+// in a bitmap of the low bytes in use (exact for IDs below 256). The 8-bit
+// bitmap also bounds the IDs in use, for the size of the check's lookup table.
 template <class Id>
 struct IdsInUse {
   static constexpr bool kKept = false;
+  uint8_t bits[32] = {};
+  Id highest = 0;
   bool has(Id) const { return false; }
-  void add(Id) {}
-  void clear() {}
+  bool mayHave(Id id) const {
+    const uint8_t low = static_cast<uint8_t>(id);
+    return id <= highest && (bits[byteOfBit(low)] & bitOf(low));
+  }
+  void add(Id id) {
+    const uint8_t low = static_cast<uint8_t>(id);
+    bits[byteOfBit(low)] = static_cast<uint8_t>(bits[byteOfBit(low)] | bitOf(low));
+    if (id > highest) highest = id;
+  }
+  void clear() {
+    for (uint8_t& b : bits) b = 0;
+    highest = 0;
+  }
   uint16_t bound() const { return 0; }
 };
 template <>
@@ -73,6 +100,7 @@ struct IdsInUse<uint8_t> {
   __attribute__((always_inline)) static uint8_t maskOf(uint8_t id) { return bitOf(id); }
   __attribute__((always_inline)) static uint8_t byteOf(uint8_t id) { return byteOfBit(id); }
   __attribute__((always_inline)) bool has(uint8_t id) const { return bits[byteOf(id)] & maskOf(id); }
+  bool mayHave(uint8_t) const { return true; }
   void add(uint8_t id) { bits[byteOf(id)] = static_cast<uint8_t>(bits[byteOf(id)] | maskOf(id)); }
   void clear() {
     for (uint8_t& b : bits) b = 0;
@@ -205,7 +233,7 @@ class Planner {
     const Id id = readId<Id, RamMem>(record);
     Kind ok = Kind::Action;
     Id oi = 0;
-    if (IdsInUse<Id>::kKept ? ids_.has(id) : find(id, ok, oi)) return Refusal::DuplicateId;
+    if (IdsInUse<Id>::kKept ? ids_.has(id) : ids_.mayHave(id) && find(id, ok, oi)) return Refusal::DuplicateId;
     ids_.add(id);
     if (linked_) unlink();
     if (kind == Kind::CompetenceElement || kind == Kind::ActionPatternElement) writeId<Id>(parentSlot(kind, index), parent);
@@ -220,6 +248,15 @@ class Planner {
 #endif
     changed_ = true;
     return Refusal::None;
+  }
+
+  // Whether lookups by ID are constant-time already (PlannerConfig::idKind).
+  bool directory() const {
+#if INSTINCT_ID_DIRECTORY
+    return cfg_.idKind != nullptr;
+#else
+    return false;
+#endif
   }
 
   bool find(Id id, Kind& kind, Id& index) const {
@@ -297,13 +334,21 @@ class Planner {
   // ID, holds the element of each ID in use (below IdsInUse::bound(), at
   // most 256 bytes; R5 plans number their IDs from 1, so about a byte per
   // element): a lookup is a compare and a read, where ranking the ID in the
-  // bitmap took 80 cycles on AVR, and a scan of the plan 400. Otherwise
-  // find() (the ID directory, or a scan).
+  // bitmap took 80 cycles on AVR, and a scan of the plan 400. With 16-bit
+  // IDs and no ID directory, a hash table on the stack holds element
+  // number + 1 of each element, from the slot of its ID's hash on (linear
+  // probing, at most 4/5 full: 2.5 bytes an element): a lookup reads an
+  // element's ID or two, where find() scans the plan, which made the check
+  // quadratic. Its slots are bounded by kMaxSlots (512 bytes on AVR); a
+  // larger plan is checked with find().
   struct Lookup {
-    uint8_t* element = nullptr;  // kNoEntry where no element has the ID
-    uint16_t size = 0;
+    uint8_t* element = nullptr;  // 8-bit: kNoEntry where no element has the ID; 16-bit: the slots
+    uint16_t size = 0;           // 8-bit: bytes; 16-bit: slots, 0 for none
+    uint16_t mask = 0;           // 16-bit: 2^k - 1, the least at least size - 1
   };
   static constexpr uint8_t kNoEntry = 0xFF;  // element numbers are 0..254
+  static constexpr uint16_t kMaxSlots = INSTINCT_CHECK_SLOTS;
+  static uint16_t hashOf(Id id) { return static_cast<uint16_t>(id ^ (id >> 8)); }
   // The element of an ID as its number across the kinds in kind order
   // (Actions, Patterns, Competences, CEs, APEs, Drives). For the first three
   // kinds that is the child handle, and a pattern's or competence's node
@@ -315,12 +360,31 @@ class Planner {
       const uint8_t e = l.element[id];
       return e == kNoEntry ? kNoElement : e;
     }
+    if (l.size) {
+      const uint16_t* const slots = reinterpret_cast<const uint16_t*>(l.element);
+      for (uint16_t s = slotOf(l, id), e; (e = slots[s]) != 0; s = s + 1u == l.size ? 0 : static_cast<uint16_t>(s + 1))
+        if (idOfElement(static_cast<uint16_t>(e - 1)) == id) return static_cast<uint16_t>(e - 1);
+      return kNoElement;
+    }
     Kind k = Kind::Action;
     Id i = 0;
     if (!find(id, k, i)) return kNoElement;
     Wide<Id> g = i;
     for (uint8_t j = 0; j < kindIndex(k); ++j) g = static_cast<Wide<Id>>(g + engine_.plan_.count.n[j]);
     return g;
+  }
+  // The ID of element number g (16 bits: the table's plans have fewer
+  // than 65536 elements).
+  Id idOfElement(uint16_t g) const {
+    uint8_t k = 0;
+    while (g >= engine_.plan_.count.n[k]) g = static_cast<uint16_t>(g - engine_.plan_.count.n[k++]);
+    return engine_.plan_.idOf(static_cast<Kind>(k), static_cast<Id>(g));
+  }
+  // The first slot an ID's element may be in: its hash's low bits, folded
+  // into the table (mask + 1 < 2 * size).
+  static uint16_t slotOf(const Lookup& l, Id id) {
+    uint16_t s = hashOf(id) & l.mask;
+    return s >= l.size ? static_cast<uint16_t>(s - l.size) : s;
   }
   void fillLookup(Lookup& l) const {
     for (uint16_t i = 0; i < l.size; ++i) l.element[i] = kNoEntry;
@@ -331,17 +395,42 @@ class Planner {
       for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) l.element[*p] = g++;
     }
   }
+  // The 16-bit table. IDs are unique (addRecord), so each element takes the
+  // first free slot from its ID's hash on.
+  void fillSlots(Lookup& l) const {
+    uint16_t* const slots = reinterpret_cast<uint16_t*>(l.element);
+    for (uint16_t i = 0; i < l.size; ++i) slots[i] = 0;
+    uint16_t g = 0;
+    for (uint8_t k = 0; k < kKinds; ++k) {
+      const uint8_t* p = engine_.plan_.base[k];
+      const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
+      for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) {
+        uint16_t s = slotOf(l, readId<Id, RamMem>(p));
+        while (slots[s]) s = s + 1u == l.size ? 0 : static_cast<uint16_t>(s + 1);
+        slots[s] = ++g;
+      }
+    }
+  }
 
   __attribute__((noinline)) bool checkNow() {
     changed_ = false;
     wellFormed_ = false;
     if (linked_) unlink();
     Lookup l;
-    if (IdsInUse<Id>::kKept) {  // else elementOf() uses find()
+    if (IdsInUse<Id>::kKept) {
       // With 8-bit IDs at most 255 elements: IDs are unique and 1..255.
       l.size = ids_.bound();
       l.element = static_cast<uint8_t*>(__builtin_alloca(l.size));
       fillLookup(l);
+    } else if (!directory()) {  // else, and with no room for the table, elementOf() uses find()
+      const size_t n = Runtime<Id>::total(engine_.plan_.count);
+      const size_t slots = n + n / 4 + 1;  // at most 4/5 full
+      if (slots <= kMaxSlots) {
+        l.size = static_cast<uint16_t>(slots);
+        while (l.mask < l.size - 1u) l.mask = static_cast<uint16_t>(l.mask * 2 + 1);
+        l.element = static_cast<uint8_t*>(__builtin_alloca(slots * sizeof(uint16_t)));
+        fillSlots(l);
+      }
     }
     if (!resolve(false, l)) return false;
     resolve(true, l);
