@@ -353,13 +353,13 @@ class Planner {
   // (Actions, Patterns, Competences, CEs, APEs, Drives). For the first three
   // kinds that is the child handle, and a pattern's or competence's node
   // number is it minus the Actions. kNoElement when no element has the ID.
-  static constexpr Wide<Id> kNoElement = static_cast<Wide<Id>>(~static_cast<Wide<Id>>(0));
-  Wide<Id> elementOf(const Lookup& l, Id id) const {
-    if (IdsInUse<Id>::kKept) {
-      if (id >= l.size) return kNoElement;
-      const uint8_t e = l.element[id];
-      return e == kNoEntry ? kNoElement : e;
-    }
+  // With 8-bit IDs, unique and 1..255, a plan has at most 255 elements, so
+  // element numbers, handles and node numbers are bytes (kNoElement is
+  // kNoEntry): half the registers on AVR.
+  using Elem = typename Pick<sizeof(Id) == 1, uint8_t, Wide<Id>>::type;
+  static constexpr Elem kNoElement = static_cast<Elem>(~static_cast<Elem>(0));
+  Elem elementOf(const Lookup& l, Id id) const {
+    if (IdsInUse<Id>::kKept) return id < l.size ? static_cast<Elem>(l.element[id]) : kNoElement;
     if (l.size) {
       const uint16_t* const slots = reinterpret_cast<const uint16_t*>(l.element);
       for (uint16_t s = slotOf(l, id), e; (e = slots[s]) != 0; s = s + 1u == l.size ? 0 : static_cast<uint16_t>(s + 1))
@@ -369,8 +369,8 @@ class Planner {
     Kind k = Kind::Action;
     Id i = 0;
     if (!find(id, k, i)) return kNoElement;
-    Wide<Id> g = i;
-    for (uint8_t j = 0; j < kindIndex(k); ++j) g = static_cast<Wide<Id>>(g + engine_.plan_.count.n[j]);
+    Elem g = i;
+    for (uint8_t j = 0; j < kindIndex(k); ++j) g = static_cast<Elem>(g + engine_.plan_.count.n[j]);
     return g;
   }
   // The ID of element number g (16 bits: the table's plans have fewer
@@ -477,16 +477,16 @@ class Planner {
       cfg_.problems(Problem{c, k, engine_.plan_.idOf(k, i), field, ref});
       ok = false;
     };
-    const Wide<Id> nodes = engine_.plan_.nodes();
+    const Elem nodes = static_cast<Elem>(engine_.plan_.nodes());
     if (!convert) {
       if (engine_.plan_.n(Kind::Drive) == 0) {
         cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
         ok = false;
       }
-      for (Wide<Id> j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
+      for (Elem j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
     }
-    const Wide<Id> nA = engine_.plan_.n(Kind::Action);
-    const Wide<Id> handles = static_cast<Wide<Id>>(nA + nodes);  // Actions, Patterns, Competences
+    const Elem nA = engine_.plan_.n(Kind::Action);
+    const Elem handles = static_cast<Elem>(nA + nodes);  // Actions, Patterns, Competences
     static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
                                                          kindIndex(Kind::ActionPatternElement)};
     for (uint8_t w = 0; w < 3; ++w) {
@@ -498,11 +498,11 @@ class Planner {
       uint8_t* childAt = rec(k, 0) + sizeof(Id);
       uint8_t* parentAt = isDrive ? nullptr : parentSlot(k, 0);
       // A CE's parent is a Competence, an APE's a Pattern.
-      const Wide<Id> parentsFrom = static_cast<Wide<Id>>(k == Kind::CompetenceElement ? nA + engine_.plan_.n(Kind::ActionPattern) : nA);
-      const Wide<Id> parentsTo = k == Kind::CompetenceElement ? handles : static_cast<Wide<Id>>(nA + engine_.plan_.n(Kind::ActionPattern));
+      const Elem parentsFrom = static_cast<Elem>(k == Kind::CompetenceElement ? nA + engine_.plan_.n(Kind::ActionPattern) : nA);
+      const Elem parentsTo = k == Kind::CompetenceElement ? handles : static_cast<Elem>(nA + engine_.plan_.n(Kind::ActionPattern));
       for (Id i = 0; i < engine_.plan_.n(k); ++i, childAt += stride) {
         const Id child = readId<Id, RamMem>(childAt);
-        const Wide<Id> g = elementOf(l, child);
+        const Elem g = elementOf(l, child);
         if (g >= handles)
           problem(g == kNoElement ? ProblemCode::MissingChild : ProblemCode::WrongChildKind, k, i, isDrive ? 2 : 3, child);
         else if (convert)
@@ -511,12 +511,12 @@ class Planner {
         uint8_t* const at = parentAt;
         parentAt += sizeof(Id);
         const Id parent = readId<Id, RamMem>(at);
-        const Wide<Id> pg = elementOf(l, parent);
+        const Elem pg = elementOf(l, parent);
         if (pg < parentsFrom || pg >= parentsTo) {
           problem(pg == kNoElement ? ProblemCode::MissingParent : ProblemCode::WrongParentKind, k, i, 2, parent);
           continue;
         }
-        const Wide<Id> node = static_cast<Wide<Id>>(pg - nA);
+        const Elem node = static_cast<Elem>(pg - nA);
         if (convert)
           writeId<Id>(at, static_cast<uint16_t>(node));
         else
