@@ -17,7 +17,7 @@ struct Output {
 // line holds nothing to do (blank, comment only, or a names line). As
 // parseCommand fills it, every field is in v and col; runCommand on a
 // Planner parses an `A` command's fields into the plan's record instead
-// (addFromText), and they are not here.
+// (runCommand), and they are not here.
 struct ParsedCommand {
   char group = 0;
   char letter = 0;
@@ -225,7 +225,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
 // The scanner behind parseCommand and runCommand: the command's words, then
 // its fields (scanFields). For runCommand on a Planner (atFields), an `A`
 // command stops after its words: its fields go straight into the plan's
-// next free record (addFromText), and the success's column is where they
+// next free record (runCommand), and the success's column is where they
 // start. One instantiation serves both, as the core's flash is budgeted.
 template <class Id>
 __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, ParsedCommand& pc, bool atFields) {
@@ -462,24 +462,10 @@ CommandResult runCommand(Target& t, const char* line, size_t len, const Output* 
 
 namespace detail {
 
-// The `A` command of kind `kind` in line, its fields from p (past its words)
-// and its command letter at column `column`: the fields go straight into
-// the kind's next free record, which holds nothing until the command is
-// accepted (Planner::addRecord), so a refused command still changes
-// nothing. With no room the fields are still read: a bad one is named
-// before the missing room.
-template <class Id>
-__attribute__((noinline)) CommandResult addFromText(Planner<Id>& t, const char* line, const char* p, const char* limit,
-                                                    Kind kind, uint16_t column) {
-  uint8_t* const slot = t.nextRecord(kind);
-  const CommandResult r = scanFields<Id>(p, limit, fieldSpec(kind), slot, true, line, nullptr);
-  if (!r.ok()) return r;
-  if (!slot) return CommandResult{Refusal::NoRoom, 0, column};
-  const Refusal a = t.addRecord(kind, slot, r.column);
-  if (a == Refusal::None) return CommandResult();
-  // A duplicate ID: field 1, where the first field starts.
-  return CommandResult{a, 1, static_cast<uint16_t>(blanksFrom(p, limit) - line + 1)};
-}
+// What runAnyCommand gives for an `A` command: its kind in `field`, with
+// this bit (a refusal's field is at most kMaxFields + 1), and where its
+// fields start in `column`, for runCommand to add it.
+constexpr uint8_t kAddFields = 0x80;
 
 // runCommand on a Planner, every line but those it adds at once.
 template <class Id>
@@ -487,28 +473,57 @@ __attribute__((noinline)) CommandResult runAnyCommand(Planner<Id>& t, const char
   ParsedCommand pc;
   const CommandResult r = scanCommand<Id>(line, len, pc, true);
   if (!r.ok()) return r;
-  if (pc.group == 'A') return addFromText(t, line, line + r.column - 1, line + len, pc.kind, pc.commandColumn);
+  if (pc.group == 'A') return CommandResult{Refusal::None, static_cast<uint8_t>(kAddFields | kindIndex(pc.kind)), r.column};
   return executeOther(t, pc, out);
+}
+
+// The column of the command letter, for a refusal off the common path.
+template <class Id>
+__attribute__((noinline)) uint16_t commandColumnOf(const char* line, size_t len) {
+  ParsedCommand pc;
+  scanCommand<Id>(line, len, pc, true);
+  return pc.commandColumn;
 }
 
 }  // namespace detail
 
-// The same on a Planner, as a robot loads its plan: an `A` command is parsed
-// straight into the plan's next free record (addFromText). A line that
-// starts as a plan file writes it, `PLAN A x ` or `A x ` with one space each
-// and x a kind letter, goes there at once: what scanCommand makes of such a
-// start, told in a few compares, where its word tests cost more than all
-// the fields of a short line.
+// The same on a Planner, as a robot loads its plan: an `A` command's fields
+// go straight into the kind's next free record (scanFields), which holds
+// nothing until the command is accepted (Planner::addRecord), so a refused
+// command still changes nothing; with no room the fields are still read,
+// and a bad one is named before the missing room. A line that starts as a
+// plan file writes it, `PLAN A x ` or `A x ` with one space each and x a
+// kind letter, goes there at once: what scanCommand makes of such a start,
+// told in a few compares, where its word tests cost more than all the
+// fields of a short line. The add is here, not in a function of its own:
+// on AVR each call level costs a dozen saved registers.
 template <class Id>
 CommandResult runCommand(Planner<Id>& t, const char* line, size_t len, const Output* out = nullptr) {
+  const char* const limit = line + len;
   const char* p = line;
+  uint8_t k = 0;
   if (len >= 4) {
     if (p[0] == 'P' && len >= 9 && p[1] == 'L' && p[2] == 'A' && p[3] == 'N' && p[4] == ' ') p += 5;
-    if (p[0] == 'A' && p[1] == ' ' && p[3] == ' ')
-      if (const uint8_t k = detail::kindOfLetterPlus1(p[2]))
-        return detail::addFromText(t, line, p + 4, line + len, static_cast<Kind>(k - 1), static_cast<uint16_t>(p - line + 1));
+    if (p[0] == 'A' && p[1] == ' ' && p[3] == ' ') k = detail::kindOfLetterPlus1(p[2]);
   }
-  return detail::runAnyCommand(t, line, len, out);
+  Kind kind;
+  if (k) {
+    kind = static_cast<Kind>(k - 1);
+    p += 4;
+  } else {
+    const CommandResult r = detail::runAnyCommand(t, line, len, out);
+    if (!(r.field & detail::kAddFields)) return r;
+    kind = static_cast<Kind>(r.field & ~detail::kAddFields);
+    p = line + r.column - 1;
+  }
+  uint8_t* const slot = t.nextRecord(kind);
+  const CommandResult r = detail::scanFields<Id>(p, limit, fieldSpec(kind), slot, true, line, nullptr);
+  if (!r.ok()) return r;
+  if (!slot) return CommandResult{Refusal::NoRoom, 0, detail::commandColumnOf<Id>(line, len)};
+  const Refusal a = t.addRecord(kind, slot, r.column);
+  if (a == Refusal::None) return CommandResult();
+  // A duplicate ID: field 1, where the first field starts.
+  return CommandResult{a, 1, static_cast<uint16_t>(detail::blanksFrom(p, limit) - line + 1)};
 }
 
 }  // namespace instinct

@@ -219,8 +219,10 @@ class Planner {
   // the first free record, which no check, link or plan cycle reads, so
   // bytes written there change nothing until then. Null when the kind is full.
   uint8_t* nextRecord(Kind kind) {
-    const Id i = engine_.plan_.count.n[kindIndex(kind)];
-    return i < cap_.n[kindIndex(kind)] ? rec(kind, i) : nullptr;
+    const uint8_t k = kindIndex(kind);
+    const Id i = engine_.plan_.count.n[k];
+    // rec() spelled out: inline, on the path of every `A` command.
+    return i < cap_.n[k] ? const_cast<uint8_t*>(engine_.plan_.base[k]) + View::scaled(i, RecordSize<Id>::at(kind)) : nullptr;
   }
   // Adds the element whose record bytes are at `record`, what nextRecord(kind)
   // gave (a CE's or APE's parent aside, given here). Refused, the plan
