@@ -23,9 +23,16 @@
 // With 16-bit IDs and no directory, the check looks IDs up in a table on
 // the stack of 2 bytes a slot, for plans of up to 4/5 this many elements
 // (Planner::Lookup); larger plans it searches.
+// On AVR it follows the part's RAM, as the table is on the stack: 512
+// bytes on a part with 8 KB, 128 on one with 2 KB (ATmega328P).
 #ifndef INSTINCT_CHECK_SLOTS
 #if defined(__AVR__)
+#include <avr/io.h>
+#if RAMEND >= 0x1000
 #define INSTINCT_CHECK_SLOTS 256
+#else
+#define INSTINCT_CHECK_SLOTS 64
+#endif
 #else
 #define INSTINCT_CHECK_SLOTS 4096
 #endif
@@ -112,6 +119,54 @@ struct IdsInUse<uint8_t> {
     return static_cast<uint16_t>(j * 8u);
   }
 };
+
+namespace detail {
+
+// The check's 16-bit ID table (Planner::Lookup): `size` slots, each 0 or
+// element number + 1, an element from the slot of its ID's hash on, then
+// the hash's mask (2^k - 1, the least at least size - 1). Free functions,
+// so that only a planner with 16-bit IDs holds their code.
+__attribute__((always_inline)) inline uint16_t slotOf(const uint16_t* slots, uint16_t size, uint16_t id) {
+  const uint16_t s = static_cast<uint16_t>((id ^ (id >> 8)) & slots[size]);  // mask + 1 < 2 * size
+  return s >= size ? static_cast<uint16_t>(s - size) : s;
+}
+// The ID of element number g, across the kinds in kind order.
+template <class Id>
+inline Id idOfElement(const PlanView<Id, RamMem>& v, uint16_t g) {
+  uint8_t k = 0;
+  while (g >= v.count.n[k]) g = static_cast<uint16_t>(g - v.count.n[k++]);
+  return v.idOf(static_cast<Kind>(k), static_cast<Id>(g));
+}
+// IDs are unique (Planner::addRecord), so each element takes the first free
+// slot from its ID's on.
+template <class Id>
+inline void fillSlots(const PlanView<Id, RamMem>& v, uint16_t* slots, uint16_t size) {
+  for (uint16_t i = 0; i < size; ++i) slots[i] = 0;
+  uint16_t mask = 0;
+  while (mask < size - 1u) mask = static_cast<uint16_t>(mask * 2 + 1);
+  slots[size] = mask;
+  uint16_t g = 0;
+  for (uint8_t k = 0; k < kKinds; ++k) {
+    const uint8_t* p = v.base[k];
+    const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
+    for (Id i = 0; i < v.count.n[k]; ++i, p += stride) {
+      uint16_t s = slotOf(slots, size, readId<Id, RamMem>(p));
+      while (slots[s]) s = s + 1u == size ? 0 : static_cast<uint16_t>(s + 1);
+      slots[s] = ++g;
+    }
+  }
+}
+// Element number + 1 of the element with ID id, 0 for none (a free slot
+// ends the search: one is always left).
+template <class Id>
+inline uint16_t findSlot(const PlanView<Id, RamMem>& v, const uint16_t* slots, uint16_t size, Id id) {
+  uint16_t s = slotOf(slots, size, id), e;
+  while ((e = slots[s]) != 0 && idOfElement(v, static_cast<uint16_t>(e - 1)) != id)
+    s = s + 1u == size ? 0 : static_cast<uint16_t>(s + 1);
+  return e;
+}
+
+}  // namespace detail
 
 template <class Id>
 class Planner {
@@ -219,10 +274,8 @@ class Planner {
   // the first free record, which no check, link or plan cycle reads, so
   // bytes written there change nothing until then. Null when the kind is full.
   uint8_t* nextRecord(Kind kind) {
-    const uint8_t k = kindIndex(kind);
-    const Id i = engine_.plan_.count.n[k];
-    // rec() spelled out: inline, on the path of every `A` command.
-    return i < cap_.n[k] ? const_cast<uint8_t*>(engine_.plan_.base[k]) + View::scaled(i, RecordSize<Id>::at(kind)) : nullptr;
+    const Id i = engine_.plan_.count.n[kindIndex(kind)];
+    return i < cap_.n[kindIndex(kind)] ? rec(kind, i) : nullptr;
   }
   // Adds the element whose record bytes are at `record`, what nextRecord(kind)
   // gave (a CE's or APE's parent aside, given here). Refused, the plan
@@ -250,15 +303,6 @@ class Planner {
 #endif
     changed_ = true;
     return Refusal::None;
-  }
-
-  // Whether lookups by ID are constant-time already (PlannerConfig::idKind).
-  bool directory() const {
-#if INSTINCT_ID_DIRECTORY
-    return cfg_.idKind != nullptr;
-#else
-    return false;
-#endif
   }
 
   bool find(Id id, Kind& kind, Id& index) const {
@@ -341,16 +385,14 @@ class Planner {
   // number + 1 of each element, from the slot of its ID's hash on (linear
   // probing, at most 4/5 full: 2.5 bytes an element): a lookup reads an
   // element's ID or two, where find() scans the plan, which made the check
-  // quadratic. Its slots are bounded by kMaxSlots (512 bytes on AVR); a
+  // quadratic. Its slots are bounded by kMaxSlots (INSTINCT_CHECK_SLOTS); a
   // larger plan is checked with find().
   struct Lookup {
     uint8_t* element = nullptr;  // 8-bit: kNoEntry where no element has the ID; 16-bit: the slots
     uint16_t size = 0;           // 8-bit: bytes; 16-bit: slots, 0 for none
-    uint16_t mask = 0;           // 16-bit: 2^k - 1, the least at least size - 1
   };
   static constexpr uint8_t kNoEntry = 0xFF;  // element numbers are 0..254
   static constexpr uint16_t kMaxSlots = INSTINCT_CHECK_SLOTS;
-  static uint16_t hashOf(Id id) { return static_cast<uint16_t>(id ^ (id >> 8)); }
   // The element of an ID as its number across the kinds in kind order
   // (Actions, Patterns, Competences, CEs, APEs, Drives). For the first three
   // kinds that is the child handle, and a pattern's or competence's node
@@ -363,10 +405,8 @@ class Planner {
   Elem elementOf(const Lookup& l, Id id) const {
     if (IdsInUse<Id>::kKept) return id < l.size ? static_cast<Elem>(l.element[id]) : kNoElement;
     if (l.size) {
-      const uint16_t* const slots = reinterpret_cast<const uint16_t*>(l.element);
-      for (uint16_t s = slotOf(l, id), e; (e = slots[s]) != 0; s = s + 1u == l.size ? 0 : static_cast<uint16_t>(s + 1))
-        if (idOfElement(static_cast<uint16_t>(e - 1)) == id) return static_cast<uint16_t>(e - 1);
-      return kNoElement;
+      const uint16_t e = detail::findSlot(engine_.plan_, reinterpret_cast<const uint16_t*>(l.element), l.size, id);
+      return e ? static_cast<Elem>(e - 1) : kNoElement;
     }
     Kind k = Kind::Action;
     Id i = 0;
@@ -374,19 +414,6 @@ class Planner {
     Elem g = i;
     for (uint8_t j = 0; j < kindIndex(k); ++j) g = static_cast<Elem>(g + engine_.plan_.count.n[j]);
     return g;
-  }
-  // The ID of element number g (16 bits: the table's plans have fewer
-  // than 65536 elements).
-  Id idOfElement(uint16_t g) const {
-    uint8_t k = 0;
-    while (g >= engine_.plan_.count.n[k]) g = static_cast<uint16_t>(g - engine_.plan_.count.n[k++]);
-    return engine_.plan_.idOf(static_cast<Kind>(k), static_cast<Id>(g));
-  }
-  // The first slot an ID's element may be in: its hash's low bits, folded
-  // into the table (mask + 1 < 2 * size).
-  static uint16_t slotOf(const Lookup& l, Id id) {
-    uint16_t s = hashOf(id) & l.mask;
-    return s >= l.size ? static_cast<uint16_t>(s - l.size) : s;
   }
   void fillLookup(Lookup& l) const {
     for (uint16_t i = 0; i < l.size; ++i) l.element[i] = kNoEntry;
@@ -397,23 +424,6 @@ class Planner {
       for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) l.element[*p] = g++;
     }
   }
-  // The 16-bit table. IDs are unique (addRecord), so each element takes the
-  // first free slot from its ID's hash on.
-  void fillSlots(Lookup& l) const {
-    uint16_t* const slots = reinterpret_cast<uint16_t*>(l.element);
-    for (uint16_t i = 0; i < l.size; ++i) slots[i] = 0;
-    uint16_t g = 0;
-    for (uint8_t k = 0; k < kKinds; ++k) {
-      const uint8_t* p = engine_.plan_.base[k];
-      const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
-      for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) {
-        uint16_t s = slotOf(l, readId<Id, RamMem>(p));
-        while (slots[s]) s = s + 1u == l.size ? 0 : static_cast<uint16_t>(s + 1);
-        slots[s] = ++g;
-      }
-    }
-  }
-
   __attribute__((noinline)) bool checkNow() {
     changed_ = false;
     wellFormed_ = false;
@@ -424,14 +434,13 @@ class Planner {
       l.size = ids_.bound();
       l.element = static_cast<uint8_t*>(__builtin_alloca(l.size));
       fillLookup(l);
-    } else if (!directory()) {  // else, and with no room for the table, elementOf() uses find()
+    } else if (!(INSTINCT_ID_DIRECTORY && cfg_.idKind)) {  // else, or with no room for the table, elementOf() uses find()
       const size_t n = Runtime<Id>::total(engine_.plan_.count);
       const size_t slots = n + n / 4 + 1;  // at most 4/5 full
       if (slots <= kMaxSlots) {
         l.size = static_cast<uint16_t>(slots);
-        while (l.mask < l.size - 1u) l.mask = static_cast<uint16_t>(l.mask * 2 + 1);
-        l.element = static_cast<uint8_t*>(__builtin_alloca(slots * sizeof(uint16_t)));
-        fillSlots(l);
+        l.element = static_cast<uint8_t*>(__builtin_alloca((slots + 1) * sizeof(uint16_t)));
+        detail::fillSlots(engine_.plan_, reinterpret_cast<uint16_t*>(l.element), l.size);
       }
     }
     if (!resolve(false, l)) return false;
