@@ -394,20 +394,22 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
 
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce) {
-  const bool high = ce & 1;
   const uint8_t* const rel = plan_.ce(ce)->senseID.b;
-  const auto latchOf = [&]() __attribute__((always_inline)) {
-    if (driveStatus_ == DriveStatus::NotRunning ||
-        !(rt_.ceFlags[byteOfNibble(ce)] & (high ? rtbits::kCELatched << 4 : rtbits::kCELatched)))
-      return static_cast<uint8_t>(0);
-    return static_cast<uint8_t>(driveStatus_ == DriveStatus::Interrupted ? 2 : 1);
-  };
+  // The latch is worked out before the sense is read (nothing the callback
+  // can do changes it), and the flags byte again after it: across the
+  // callback only rel, ce and latch stay live.
+  uint8_t latch = 0;
+  if (driveStatus_ != DriveStatus::NotRunning &&
+      (rt_.ceFlags[byteOfNibble(ce)] & ((ce & 1) ? rtbits::kCELatched << 4 : rtbits::kCELatched)))
+    latch = driveStatus_ == DriveStatus::Interrupted ? 2 : 1;
+  const auto latchOf = [&]() __attribute__((always_inline)) { return latch; };
   int16_t v;
   const bool released = checkReleaser<false>(rel, latchOf, v);
+  ce = opaque(ce);
   // Released: latched. Not: the nibble becomes NOT_RELEASED, unlatched.
   constexpr uint8_t kNot = static_cast<uint8_t>(CEState::NotReleased);
   uint8_t& f = rt_.ceFlags[byteOfNibble(ce)];
-  if (high)
+  if (ce & 1)
     f = static_cast<uint8_t>(released ? f | (rtbits::kCELatched << 4) : (f & 0x0F) | (kNot << 4));
   else
     f = static_cast<uint8_t>(released ? f | rtbits::kCELatched : (f & 0xF0) | kNot);

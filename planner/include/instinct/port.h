@@ -24,6 +24,19 @@ inline uint16_t mulU8(uint8_t a, uint8_t b) {
 #endif
 }
 
+// The value v, which the compiler may no longer assume it knows: what it
+// derived from v before is worked out again after. On AVR this keeps a value
+// derived cheaply from v (an address, a mask) out of the callee-saved
+// registers across a callback: each of those costs a push and a pop per call.
+// An empty asm emits nothing.
+template <class T>
+__attribute__((always_inline)) inline T opaque(T v) {
+#if defined(__AVR__)
+  __asm__("" : "+r"(v));
+#endif
+  return v;
+}
+
 // Plan bytes in ordinary data memory.
 struct RamMem {
   static uint8_t u8(const uint8_t* p) { return *p; }
