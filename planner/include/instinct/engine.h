@@ -119,27 +119,33 @@ class Engine {
   }
   __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(e, k, i, 0, 0);
+    if (monitorOn_) emitSlow(e, k, i, 0);
 #else
     (void)e, (void)k, (void)i;
 #endif
   }
-  // After a releaser at rel: v is the value it read (0 for TR/FL).
-  __attribute__((always_inline)) void emitSense(Kind k, Id i, const uint8_t* rel, int16_t v) {
+  // After the releaser of drive or CE i: v is the value it read (0 for TR/FL).
+  __attribute__((always_inline)) void emitSense(Kind k, Id i, int16_t v) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(Event::Sense, k, i, rel, v);
+    if (monitorOn_) emitSlow(Event::Sense, k, i, v);
 #else
-    (void)k, (void)i, (void)rel, (void)v;
+    (void)k, (void)i, (void)v;
 #endif
   }
 #if INSTINCT_MONITOR
   __attribute__((noinline)) void emitResult(Kind k, Id i, Status r) {
     static const uint8_t kEventOf[4] INSTINCT_FLASH = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
-    emitSlow(static_cast<Event>(flashByte(kEventOf + statusOf(r))), k, i, 0, 0);
+    emitSlow(static_cast<Event>(flashByte(kEventOf + statusOf(r))), k, i, 0);
   }
-  // Out of line, so the hot path only tests monitorOn_.
-  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, const uint8_t* rel, int16_t v) {
+  // Out of line, so the hot path only tests monitorOn_. A Sense event's
+  // sense ID is read here from the drive's or CE's record: passing its
+  // address kept it live across the sense callback (AVR: 2 callee-saved
+  // registers in releases(), a push and pop each per call).
+  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, int16_t v) {
     if (!((rt_.globalFlags | rt_.monitorFlagsOf(k, i)) & eventBit(e))) return;
+    const uint8_t* const rel = e != Event::Sense ? nullptr
+                               : k == Kind::Drive ? plan_.drive(i)->senseID.b
+                                                  : plan_.ce(i)->senseID.b;
     const MonitorEvent ev{e, k, plan_.idOf(k, i), i, static_cast<uint16_t>(rel ? readId<Id, Mem>(rel) : 0),
                           v};
     monitor_->onEvent(monitor_->context, ev);
@@ -230,11 +236,11 @@ Status Engine<Id, Mem>::runPlan() {
       pass = checkReleaser<true>(rec->senseID.b, latchOf, v);
       if (pass) {
         s.flags = static_cast<uint8_t>(flags | rtbits::kDriveLatched);
-        emitSense(Kind::Drive, d, rec->senseID.b, v);
+        emitSense(Kind::Drive, d, v);
         return runDrive(d);
       }
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
-      emitSense(Kind::Drive, d, rec->senseID.b, v);
+      emitSense(Kind::Drive, d, v);
     } else {
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     }
@@ -413,7 +419,7 @@ bool Engine<Id, Mem>::releases(Id ce) {
     f = static_cast<uint8_t>(released ? f | (rtbits::kCELatched << 4) : (f & 0x0F) | (kNot << 4));
   else
     f = static_cast<uint8_t>(released ? f | rtbits::kCELatched : (f & 0xF0) | kNot);
-  emitSense(Kind::CompetenceElement, ce, rel, v);
+  emitSense(Kind::CompetenceElement, ce, v);
   return released;
 }
 

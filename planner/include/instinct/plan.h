@@ -117,14 +117,15 @@ struct PlanView {
   Counts<Id> count = {};
 
   Id n(Kind k) const { return count[k]; }
-  // Byte offset of record i of the given size.
+  // Byte offset of record i of the given size. The record accessors the plan
+  // cycle uses are inline: a call costs more than the multiply and add.
   static size_t scaled(Id i, uint8_t size) {
     return sizeof(Id) == 1 ? mulU8(static_cast<uint8_t>(i), size) : static_cast<size_t>(i) * size;
   }
-  const DriveRec<Id>* drive(Id i) const {
+  __attribute__((always_inline)) const DriveRec<Id>* drive(Id i) const {
     return reinterpret_cast<const DriveRec<Id>*>(base[kindIndex(Kind::Drive)] + scaled(i, sizeof(DriveRec<Id>)));
   }
-  const CERec<Id>* ce(Id i) const {
+  __attribute__((always_inline)) const CERec<Id>* ce(Id i) const {
     return reinterpret_cast<const CERec<Id>*>(base[kindIndex(Kind::CompetenceElement)] + scaled(i, sizeof(CERec<Id>)));
   }
   const CompetenceRec<Id>* competence(Id i) const {
