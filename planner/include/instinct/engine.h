@@ -82,7 +82,7 @@ class Engine {
   // saves the callee-saved registers once. Out of line it cost a second
   // prologue every cycle (AVR: +50 cycles on plans/frequency, +30 on R5's
   // median; a separate out-of-line walk, +40 on the R5 median).
-  __attribute__((always_inline)) inline Status runDrive(Id d);
+  __attribute__((always_inline)) inline Status runDrive(Id d, DriveStatus status);
   // Reads the releaser at rel (SPEC §3) and returns whether it passes; v is
   // the value read (0 for TR/FL). latchOf() gives 0 unlatched, 1 latched, 2
   // latched with the flexible hysteresis (an interrupted drive); it is asked
@@ -237,7 +237,7 @@ Status Engine<Id, Mem>::runPlan() {
       if (pass) {
         s.flags = static_cast<uint8_t>(flags | rtbits::kDriveLatched);
         emitSense(Kind::Drive, d, v);
-        return runDrive(d);
+        return runDrive(d, status);
       }
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
       emitSense(Kind::Drive, d, v);
@@ -256,9 +256,9 @@ Status Engine<Id, Mem>::runPlan() {
 // way down: a node's chosen element is its `current` slot, which nothing
 // below changes (the plan is acyclic, so a node is on the path once).
 template <class Id, class Mem>
-Status Engine<Id, Mem>::runDrive(Id d) {
+Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
   {
-    const DriveStatus status = static_cast<DriveStatus>(rt_.drives[d].flags & rtbits::kDriveStatus);
+    // status: the drive's, as runPlan read it (latching it left it as it was).
     driveStatus_ = status;
     // rt_.running names the one RUNNING drive: this one if its status says so.
     if (status != DriveStatus::Running && rt_.running) {
@@ -311,7 +311,8 @@ Status Engine<Id, Mem>::runDrive(Id d) {
   } else {
     s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     rt_.running = 0;
-    if (statusOf(r) == SUCCESS && rd<Mem>(plan_.drive(d)->rampInterval) != 0 && s.runtimePriority != s.priority) {
+    // The priorities first: they are at hand, and nearly always equal.
+    if (statusOf(r) == SUCCESS && s.runtimePriority != s.priority && rd<Mem>(plan_.drive(d)->rampInterval) != 0) {
       s.runtimePriority = s.priority;
       rt_.orderDirty = 1;
     }
