@@ -384,7 +384,9 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
     using H = typename Pick<kDrive, int16_t, Id>::type;  // a drive's is signed 16-bit, a CE's an unsigned ID
     return kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
   };
-  switch (Mem::u8(rel + sizeof(Id))) {
+  // A drive's comparator is kept across the callback, a CE's read again:
+  // releases() keeps as few registers as it can (AVR: -5 cycles at the R5 max).
+  switch (kDrive ? cmp : Mem::u8(rel + sizeof(Id))) {
     case CMP_EQ: return v == t;
     case CMP_NE: return v != t;
     case CMP_GT: {
