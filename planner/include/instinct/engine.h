@@ -212,13 +212,17 @@ Status Engine<Id, Mem>::runPlan() {
 #endif
   if (rt_.orderDirty) sortDrives();
   const Id* order = rt_.order;
+  // The two arrays' addresses held across the loop: the callback would
+  // otherwise have them loaded again for every drive.
+  DriveRt<Id>* const drives = rt_.drives;
+  const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
   for (Id k = plan_.n(Kind::Drive); k; --k) {
     const Id d = *order++;
-    DriveRt<Id>& s = rt_.drives[d];
+    DriveRt<Id>& s = drives[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const uint8_t flags = s.flags;
     const DriveStatus status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
-    const DriveRec<Id>* rec = plan_.drive(d);
+    const DriveRec<Id>* rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
     // With interval 0 the counter stays 0 and the gate always passes.
     bool pass = true;
     if (status != DriveStatus::Running && (flags & rtbits::kDriveHasInterval)) {
