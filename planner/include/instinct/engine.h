@@ -412,8 +412,7 @@ bool Engine<Id, Mem>::releases(Id ce) {
   // can do changes it), and the flags byte again after it: across the
   // callback only rel, ce and latch stay live.
   uint8_t latch = 0;
-  if (driveStatus_ != DriveStatus::NotRunning &&
-      (rt_.ceFlags[byteOfNibble(ce)] & ((ce & 1) ? rtbits::kCELatched << 4 : rtbits::kCELatched)))
+  if (driveStatus_ != DriveStatus::NotRunning && (rt_.ceNibble(ce) & rtbits::kCELatched))
     latch = driveStatus_ == DriveStatus::Interrupted ? 2 : 1;
   const auto latchOf = [&]() __attribute__((always_inline)) { return latch; };
   int16_t v;

@@ -153,7 +153,7 @@ struct Runtime {
 
   // --- access --------------------------------------------------------------
   // Constant shifts, as in Engine::setCEState: a variable shift is a loop on AVR.
-  uint8_t ceNibble(Id ce) const {
+  __attribute__((always_inline)) uint8_t ceNibble(Id ce) const {
     const uint8_t f = ceFlags[byteOfNibble(ce)];
     return static_cast<uint8_t>((ce & 1) ? f >> 4 : f & 0x0F);
   }
