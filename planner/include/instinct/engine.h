@@ -225,7 +225,7 @@ Status Engine<Id, Mem>::runPlan() {
     const DriveRec<Id>* rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
     // With interval 0 the counter stays 0 and the gate always passes.
     bool pass = true;
-    if (status != DriveStatus::Running && (flags & rtbits::kDriveHasInterval)) {
+    if ((flags & rtbits::kDriveHasInterval) && status != DriveStatus::Running) {  // the rarer first
       pass = s.intervalCounter == 0;
       if (pass) s.intervalCounter = rd<Mem>(rec->interval);  // quirk: even if the releaser fails
     }
