@@ -125,13 +125,11 @@ class Engine {
 #endif
   }
   // After the releaser of drive or CE i: v is the value it read (0 for TR/FL).
-  // on: monitorOn_, when the caller holds it in a register.
-  __attribute__((always_inline)) void emitSense(Kind k, Id i, int16_t v) { emitSense(monitorOn_, k, i, v); }
-  __attribute__((always_inline)) void emitSense(uint8_t on, Kind k, Id i, int16_t v) {
+  __attribute__((always_inline)) void emitSense(Kind k, Id i, int16_t v) {
 #if INSTINCT_MONITOR
-    if (on) emitSlow(Event::Sense, k, i, v);
+    if (monitorOn_) emitSlow(Event::Sense, k, i, v);
 #else
-    (void)on, (void)k, (void)i, (void)v;
+    (void)k, (void)i, (void)v;
 #endif
   }
 #if INSTINCT_MONITOR
@@ -214,11 +212,10 @@ Status Engine<Id, Mem>::runPlan() {
 #endif
   if (rt_.orderDirty) sortDrives();
   const Id* order = rt_.order;
-  // The two arrays' addresses (and monitorOn_) held across the loop: the callback would
+  // The two arrays' addresses held across the loop: the callback would
   // otherwise have them loaded again for every drive.
   DriveRt<Id>* const drives = rt_.drives;
   const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
-  const uint8_t monitorOn = monitorOn_;  // a register test per drive, not a load
   for (Id k = plan_.n(Kind::Drive); k; --k) {
     const Id d = *order++;
     DriveRt<Id>& s = drives[d];
@@ -243,11 +240,11 @@ Status Engine<Id, Mem>::runPlan() {
       pass = checkReleaser<true>(rec->senseID.b, latchOf, v);
       if (pass) {
         s.flags = static_cast<uint8_t>(flags | rtbits::kDriveLatched);
-        emitSense(monitorOn, Kind::Drive, d, v);
+        emitSense(Kind::Drive, d, v);
         return runDrive(d, status);
       }
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
-      emitSense(monitorOn, Kind::Drive, d, v);
+      emitSense(Kind::Drive, d, v);
     } else {
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     }
