@@ -538,7 +538,8 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     Id i = ce;
     for (; i > first && rd<Mem>(rec[-1].priority) == p; --rec) --i;
     for (; i < end && rd<Mem>(rec->priority) == p; ++i, ++rec)
-      if (ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
+      if (ceState(i) == CEState::NotReleased)  // to NOT_TESTED (0), the latch kept: one AND
+        rt_.ceFlags[byteOfNibble(i)] &= static_cast<uint8_t>((i & 1) ? ~(rtbits::kCEState << 4) : ~rtbits::kCEState);
     for (;;) {
       const Id h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
       // A running pattern below: the CE is not re-checked (SPEC §8).
