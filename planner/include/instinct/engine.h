@@ -154,7 +154,11 @@ class Engine {
 
   CEState ceState(Id ce) const { return rt_.ceState(ce); }
   // Constant shifts only: a variable shift is a loop on AVR.
-  void setCEState(Id ce, CEState s) {
+  // The compiler keeps setCEState out of line (a call, 18 cycles on AVR);
+  // setCEStateInline where it pays (inline everywhere it cost 33 cycles at
+  // the R5 median).
+  void setCEState(Id ce, CEState s) { setCEStateInline(ce, s); }
+  __attribute__((always_inline)) void setCEStateInline(Id ce, CEState s) {
     uint8_t& f = rt_.ceFlags[byteOfNibble(ce)];
     const uint8_t v = static_cast<uint8_t>(s);
     f = static_cast<uint8_t>((ce & 1) ? (f & ~(rtbits::kCEState << 4)) | (v << 4) : (f & ~rtbits::kCEState) | v);
@@ -587,7 +591,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
   if (statusOf(r) == IN_PROGRESS) {
     // The common case under a running drive: `current` already names ce, and
     // nothing else of the competence is needed.
-    setCEState(ce, CEState::InProgress);
+    setCEStateInline(ce, CEState::InProgress);  // the common case under a running drive
     finished(Kind::Competence, c, r);
     return r;
   }
