@@ -181,7 +181,7 @@ class Engine {
   }
   // The CE's releaser; a CE it does not release is marked NOT_RELEASED.
   // Out of line: called from several places.
-  __attribute__((noinline)) bool releases(Id ce);
+  __attribute__((noinline)) bool releases(Id ce, const CERec<Id>* rec);
 };
 
 // ---------------------------------------------------------------------------
@@ -410,8 +410,8 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
 }
 
 template <class Id, class Mem>
-bool Engine<Id, Mem>::releases(Id ce) {
-  const uint8_t* const rel = plan_.ce(ce)->senseID.b;
+bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
+  const uint8_t* const rel = rec->senseID.b;  // rec: plan_.ce(ce), which the callers have at hand
   // The latch is worked out before the sense is read (nothing the callback
   // can do changes it), and the flags byte again after it: across the
   // callback only rel, ce and latch stay live.
@@ -527,7 +527,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     const CERec<Id>* rec = plan_.ce(first);
     for (Id i = first; i < end; ++i, ++rec) {
       if (rd<Mem>(rec->priority) == 0) break;  // quirk: priority 0 is never taken
-      if (releases(i)) {
+      if (releases(i, rec)) {
         ce = i;
         break;
       }
@@ -545,11 +545,12 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
       if (ceState(i) == CEState::NotReleased)  // to NOT_TESTED (0), the latch kept: one AND
         rt_.ceFlags[byteOfNibble(i)] &= static_cast<uint8_t>((i & 1) ? ~(rtbits::kCEState << 4) : ~rtbits::kCEState);
     for (;;) {
-      const Id h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
+      const CERec<Id>* const crec = plan_.ce(ce);
+      const Id h = static_cast<Id>(rd<Mem>(crec->child));
       // A running pattern below: the CE is not re-checked (SPEC §8).
       const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
       const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
-      if (reflex || releases(ce)) break;
+      if (reflex || releases(ce, crec)) break;
       // AND: the focus is lost. OR: a sibling of its group may take it.
       if (!isOr(c)) {
         ce = end;
