@@ -82,7 +82,7 @@ class Engine {
   // saves the callee-saved registers once. Out of line it cost a second
   // prologue every cycle (AVR: +50 cycles on plans/frequency, +30 on R5's
   // median; a separate out-of-line walk, +40 on the R5 median).
-  __attribute__((always_inline)) inline Status runDrive(Id d);
+  __attribute__((always_inline)) inline Status runDrive(Id d, DriveStatus status);
   // Reads the releaser at rel (SPEC §3) and returns whether it passes; v is
   // the value read (0 for TR/FL). latchOf() gives 0 unlatched, 1 latched, 2
   // latched with the flexible hysteresis (an interrupted drive); it is asked
@@ -119,27 +119,33 @@ class Engine {
   }
   __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(e, k, i, 0, 0);
+    if (monitorOn_) emitSlow(e, k, i, 0);
 #else
     (void)e, (void)k, (void)i;
 #endif
   }
-  // After a releaser at rel: v is the value it read (0 for TR/FL).
-  __attribute__((always_inline)) void emitSense(Kind k, Id i, const uint8_t* rel, int16_t v) {
+  // After the releaser of drive or CE i: v is the value it read (0 for TR/FL).
+  __attribute__((always_inline)) void emitSense(Kind k, Id i, int16_t v) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(Event::Sense, k, i, rel, v);
+    if (monitorOn_) emitSlow(Event::Sense, k, i, v);
 #else
-    (void)k, (void)i, (void)rel, (void)v;
+    (void)k, (void)i, (void)v;
 #endif
   }
 #if INSTINCT_MONITOR
   __attribute__((noinline)) void emitResult(Kind k, Id i, Status r) {
     static const uint8_t kEventOf[4] INSTINCT_FLASH = {3, 1, 2, 4};  // FAIL, SUCCESS, IN_PROGRESS, ERROR
-    emitSlow(static_cast<Event>(flashByte(kEventOf + statusOf(r))), k, i, 0, 0);
+    emitSlow(static_cast<Event>(flashByte(kEventOf + statusOf(r))), k, i, 0);
   }
-  // Out of line, so the hot path only tests monitorOn_.
-  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, const uint8_t* rel, int16_t v) {
+  // Out of line, so the hot path only tests monitorOn_. A Sense event's
+  // sense ID is read here from the drive's or CE's record: passing its
+  // address kept it live across the sense callback (AVR: 2 callee-saved
+  // registers in releases(), a push and pop each per call).
+  __attribute__((noinline)) void emitSlow(Event e, Kind k, Id i, int16_t v) {
     if (!((rt_.globalFlags | rt_.monitorFlagsOf(k, i)) & eventBit(e))) return;
+    const uint8_t* const rel = e != Event::Sense ? nullptr
+                               : k == Kind::Drive ? plan_.drive(i)->senseID.b
+                                                  : plan_.ce(i)->senseID.b;
     const MonitorEvent ev{e, k, plan_.idOf(k, i), i, static_cast<uint16_t>(rel ? readId<Id, Mem>(rel) : 0),
                           v};
     monitor_->onEvent(monitor_->context, ev);
@@ -148,7 +154,11 @@ class Engine {
 
   CEState ceState(Id ce) const { return rt_.ceState(ce); }
   // Constant shifts only: a variable shift is a loop on AVR.
-  void setCEState(Id ce, CEState s) {
+  // The compiler keeps setCEState out of line (a call, 18 cycles on AVR);
+  // setCEStateInline where it pays (inline everywhere it cost 33 cycles at
+  // the R5 median).
+  void setCEState(Id ce, CEState s) { setCEStateInline(ce, s); }
+  __attribute__((always_inline)) void setCEStateInline(Id ce, CEState s) {
     uint8_t& f = rt_.ceFlags[byteOfNibble(ce)];
     const uint8_t v = static_cast<uint8_t>(s);
     f = static_cast<uint8_t>((ce & 1) ? (f & ~(rtbits::kCEState << 4)) | (v << 4) : (f & ~rtbits::kCEState) | v);
@@ -171,7 +181,7 @@ class Engine {
   }
   // The CE's releaser; a CE it does not release is marked NOT_RELEASED.
   // Out of line: called from several places.
-  __attribute__((noinline)) bool releases(Id ce);
+  __attribute__((noinline)) bool releases(Id ce, const CERec<Id>* rec);
 };
 
 // ---------------------------------------------------------------------------
@@ -206,16 +216,21 @@ Status Engine<Id, Mem>::runPlan() {
 #endif
   if (rt_.orderDirty) sortDrives();
   const Id* order = rt_.order;
+  // The two arrays' addresses held across the loop: the callback would
+  // otherwise have them loaded again for every drive (AVR: R5 median -4,
+  // max -42 cycles).
+  DriveRt<Id>* const drives = rt_.drives;
+  const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
   for (Id k = plan_.n(Kind::Drive); k; --k) {
     const Id d = *order++;
-    DriveRt<Id>& s = rt_.drives[d];
+    DriveRt<Id>& s = drives[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const uint8_t flags = s.flags;
     const DriveStatus status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
-    const DriveRec<Id>* rec = plan_.drive(d);
+    const DriveRec<Id>* rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
     // With interval 0 the counter stays 0 and the gate always passes.
     bool pass = true;
-    if (status != DriveStatus::Running && (flags & rtbits::kDriveHasInterval)) {
+    if ((flags & rtbits::kDriveHasInterval) && status != DriveStatus::Running) {  // the rarer test first
       pass = s.intervalCounter == 0;
       if (pass) s.intervalCounter = rd<Mem>(rec->interval);  // quirk: even if the releaser fails
     }
@@ -230,11 +245,11 @@ Status Engine<Id, Mem>::runPlan() {
       pass = checkReleaser<true>(rec->senseID.b, latchOf, v);
       if (pass) {
         s.flags = static_cast<uint8_t>(flags | rtbits::kDriveLatched);
-        emitSense(Kind::Drive, d, rec->senseID.b, v);
-        return runDrive(d);
+        emitSense(Kind::Drive, d, v);
+        return runDrive(d, status);
       }
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
-      emitSense(Kind::Drive, d, rec->senseID.b, v);
+      emitSense(Kind::Drive, d, v);
     } else {
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     }
@@ -250,9 +265,9 @@ Status Engine<Id, Mem>::runPlan() {
 // way down: a node's chosen element is its `current` slot, which nothing
 // below changes (the plan is acyclic, so a node is on the path once).
 template <class Id, class Mem>
-Status Engine<Id, Mem>::runDrive(Id d) {
+Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
   {
-    const DriveStatus status = static_cast<DriveStatus>(rt_.drives[d].flags & rtbits::kDriveStatus);
+    // status: the drive's, as runPlan read it (latching it left it as it was).
     driveStatus_ = status;
     // rt_.running names the one RUNNING drive: this one if its status says so.
     if (status != DriveStatus::Running && rt_.running) {
@@ -305,7 +320,8 @@ Status Engine<Id, Mem>::runDrive(Id d) {
   } else {
     s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
     rt_.running = 0;
-    if (statusOf(r) == SUCCESS && rd<Mem>(plan_.drive(d)->rampInterval) != 0 && s.runtimePriority != s.priority) {
+    // The priorities first: they are at hand, and nearly always equal.
+    if (statusOf(r) == SUCCESS && s.runtimePriority != s.priority && rd<Mem>(plan_.drive(d)->rampInterval) != 0) {
       s.runtimePriority = s.priority;
       rt_.orderDirty = 1;
     }
@@ -377,7 +393,9 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
     using H = typename Pick<kDrive, int16_t, Id>::type;  // a drive's is signed 16-bit, a CE's an unsigned ID
     return kDrive ? static_cast<H>(Mem::u16(hf)) : static_cast<H>(readId<Id, Mem>(hf));
   };
-  switch (Mem::u8(rel + sizeof(Id))) {
+  // A drive's comparator is kept across the callback, a CE's read again:
+  // releases() keeps as few registers as it can (AVR: -5 cycles at the R5 max).
+  switch (kDrive ? cmp : Mem::u8(rel + sizeof(Id))) {
     case CMP_EQ: return v == t;
     case CMP_NE: return v != t;
     case CMP_GT: {
@@ -393,25 +411,26 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
 }
 
 template <class Id, class Mem>
-bool Engine<Id, Mem>::releases(Id ce) {
-  const bool high = ce & 1;
-  const uint8_t* const rel = plan_.ce(ce)->senseID.b;
-  const auto latchOf = [&]() __attribute__((always_inline)) {
-    if (driveStatus_ == DriveStatus::NotRunning ||
-        !(rt_.ceFlags[byteOfNibble(ce)] & (high ? rtbits::kCELatched << 4 : rtbits::kCELatched)))
-      return static_cast<uint8_t>(0);
-    return static_cast<uint8_t>(driveStatus_ == DriveStatus::Interrupted ? 2 : 1);
-  };
+bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
+  const uint8_t* const rel = rec->senseID.b;  // rec: plan_.ce(ce), which the callers have at hand
+  // The latch is worked out before the sense is read (nothing the callback
+  // can do changes it), and the flags byte again after it: across the
+  // callback only rel, ce and latch stay live.
+  uint8_t latch = 0;
+  if (driveStatus_ != DriveStatus::NotRunning && (rt_.ceNibble(ce) & rtbits::kCELatched))
+    latch = driveStatus_ == DriveStatus::Interrupted ? 2 : 1;
+  const auto latchOf = [&]() __attribute__((always_inline)) { return latch; };
   int16_t v;
   const bool released = checkReleaser<false>(rel, latchOf, v);
+  ce = opaque(ce);
   // Released: latched. Not: the nibble becomes NOT_RELEASED, unlatched.
   constexpr uint8_t kNot = static_cast<uint8_t>(CEState::NotReleased);
   uint8_t& f = rt_.ceFlags[byteOfNibble(ce)];
-  if (high)
+  if (ce & 1)
     f = static_cast<uint8_t>(released ? f | (rtbits::kCELatched << 4) : (f & 0x0F) | (kNot << 4));
   else
     f = static_cast<uint8_t>(released ? f | rtbits::kCELatched : (f & 0xF0) | kNot);
-  emitSense(Kind::CompetenceElement, ce, rel, v);
+  emitSense(Kind::CompetenceElement, ce, v);
   return released;
 }
 
@@ -509,7 +528,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     const CERec<Id>* rec = plan_.ce(first);
     for (Id i = first; i < end; ++i, ++rec) {
       if (rd<Mem>(rec->priority) == 0) break;  // quirk: priority 0 is never taken
-      if (releases(i)) {
+      if (releases(i, rec)) {
         ce = i;
         break;
       }
@@ -524,13 +543,15 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     Id i = ce;
     for (; i > first && rd<Mem>(rec[-1].priority) == p; --rec) --i;
     for (; i < end && rd<Mem>(rec->priority) == p; ++i, ++rec)
-      if (ceState(i) == CEState::NotReleased) setCEState(i, CEState::NotTested);
+      if (ceState(i) == CEState::NotReleased)  // to NOT_TESTED (0), the latch kept: one AND
+        rt_.ceFlags[byteOfNibble(i)] &= static_cast<uint8_t>((i & 1) ? ~(rtbits::kCEState << 4) : ~rtbits::kCEState);
     for (;;) {
-      const Id h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
+      const CERec<Id>* const crec = plan_.ce(ce);
+      const Id h = static_cast<Id>(rd<Mem>(crec->child));
       // A running pattern below: the CE is not re-checked (SPEC §8).
       const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
       const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
-      if (reflex || releases(ce)) break;
+      if (reflex || releases(ce, crec)) break;
       // AND: the focus is lost. OR: a sibling of its group may take it.
       if (!isOr(c)) {
         ce = end;
@@ -572,7 +593,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
   if (statusOf(r) == IN_PROGRESS) {
     // The common case under a running drive: `current` already names ce, and
     // nothing else of the competence is needed.
-    setCEState(ce, CEState::InProgress);
+    setCEStateInline(ce, CEState::InProgress);  // inline here: R5 max -22 cycles
     finished(Kind::Competence, c, r);
     return r;
   }
