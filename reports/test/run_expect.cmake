@@ -2,6 +2,7 @@
 #   cmake -DCOMMAND="a|b|c" -DEXPECT_STATUS=N -DEXPECT_OUTPUT="regex;regex" [-DBEFORE="x|y"] -P run_expect.cmake
 # BEFORE, when given, runs first and must succeed (it prepares an input).
 # Arguments are separated by | so that they pass through -D unchanged.
+cmake_policy(SET CMP0054 NEW)  # quoted arguments are strings: `step STREQUAL "BEFORE"` compares names
 foreach(step BEFORE COMMAND)
   if(NOT DEFINED ${step})
     continue()
