@@ -137,6 +137,19 @@ inline Id idOfElement(const PlanView<Id, RamMem>& v, uint16_t g) {
   while (g >= v.count.n[k]) g = static_cast<uint16_t>(g - v.count.n[k++]);
   return v.idOf(static_cast<Kind>(k), static_cast<Id>(g));
 }
+// Calls f(id, g) for every element of the plan, g its number across the
+// kinds in kind order (Actions, Patterns, Competences, CEs, APEs, Drives):
+// a byte with 8-bit IDs (at most 255 elements).
+template <class Id, class F>
+__attribute__((always_inline)) inline void forEachElementId(const PlanView<Id, RamMem>& v, F f) {
+  using G = typename Pick<sizeof(Id) == 1, uint8_t, uint16_t>::type;
+  G g = 0;
+  for (uint8_t k = 0; k < kKinds; ++k) {
+    const uint8_t* p = v.base[k];
+    const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
+    for (Id i = 0; i < v.count.n[k]; ++i, p += stride) f(readId<Id, RamMem>(p), g++);
+  }
+}
 // IDs are unique (Planner::addRecord), so each element takes the first free
 // slot from its ID's on.
 template <class Id>
@@ -145,16 +158,11 @@ inline void fillSlots(const PlanView<Id, RamMem>& v, uint16_t* slots, uint16_t s
   uint16_t mask = 0;
   while (mask < size - 1u) mask = static_cast<uint16_t>(mask * 2 + 1);
   slots[size] = mask;
-  uint16_t g = 0;
-  for (uint8_t k = 0; k < kKinds; ++k) {
-    const uint8_t* p = v.base[k];
-    const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
-    for (Id i = 0; i < v.count.n[k]; ++i, p += stride) {
-      uint16_t s = slotOf(slots, size, readId<Id, RamMem>(p));
-      while (slots[s]) s = s + 1u == size ? 0 : static_cast<uint16_t>(s + 1);
-      slots[s] = ++g;
-    }
-  }
+  forEachElementId(v, [&](Id id, uint16_t g) __attribute__((always_inline)) {
+    uint16_t s = slotOf(slots, size, id);
+    while (slots[s]) s = s + 1u == size ? 0 : static_cast<uint16_t>(s + 1);
+    slots[s] = static_cast<uint16_t>(g + 1);
+  });
 }
 // Element number + 1 of the element with ID id, 0 for none (a free slot
 // ends the search: one is always left).
@@ -417,12 +425,7 @@ class Planner {
   }
   void fillLookup(Lookup& l) const {
     for (uint16_t i = 0; i < l.size; ++i) l.element[i] = kNoEntry;
-    uint8_t g = 0;
-    for (uint8_t k = 0; k < kKinds; ++k) {
-      const uint8_t* p = engine_.plan_.base[k];
-      const uint8_t stride = RecordSize<Id>::at(static_cast<Kind>(k));
-      for (Id i = 0; i < engine_.plan_.count.n[k]; ++i, p += stride) l.element[*p] = g++;
-    }
+    detail::forEachElementId(engine_.plan_, [&](Id id, uint8_t g) __attribute__((always_inline)) { l.element[id] = g; });
   }
   __attribute__((noinline)) bool checkNow() {
     changed_ = false;
