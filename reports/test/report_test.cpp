@@ -274,6 +274,21 @@ TEST(Fit, TheExponentOfAPowerLaw) {
   EXPECT_TRUE(std::isnan(fitExponent({{10, 5}, {10, 6}})));
 }
 
+// A cost linear in drives with a fixed part, like the worst-case sweep: over
+// every size it fits well under 1, from 100 drives near 1; a quadratic cost
+// fits near 2 either way.
+TEST(Fit, FromAMinimumLeavesOutTheFixedPart) {
+  std::vector<Point> linear, quadratic;
+  for (double x : {11.0, 30.0, 100.0, 300.0, 1000.0, 3000.0, 6500.0}) {
+    linear.push_back({x, 30 + 3 * x});
+    quadratic.push_back({x, 30 + 3 * x * x});
+  }
+  EXPECT_LT(fitExponent(linear), 0.93);
+  EXPECT_NEAR(fitExponent(linear, 100), 1.0, 0.05);
+  EXPECT_NEAR(fitExponent(quadratic, 100), 2.0, 0.05);
+  EXPECT_TRUE(std::isnan(fitExponent(linear, 5000)));  // one point left
+}
+
 TEST(Ticks, AreRoundAndCoverTheMaximum) {
   EXPECT_EQ(niceTicks(7707), (std::vector<double>{0, 2000, 4000, 6000, 8000}));
   EXPECT_EQ(niceTicks(10), (std::vector<double>{0, 2, 4, 6, 8, 10}));

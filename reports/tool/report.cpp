@@ -103,6 +103,12 @@ struct HostBench {
   }
 };
 
+// The worst case's growth is fitted from this many drives up: below it the
+// cycle's fixed part (the active drive's subtree, about 30 ns) is a large
+// share, and a cost linear in drives fits well under 1 (0.91 over 11 to 6,500
+// drives, against 0.97 from 100).
+constexpr double kWorstFitFromDrives = 100;
+
 struct TargetRow {
   std::string id, target, limit, value, basis;
   double number = kNaN;
@@ -479,7 +485,7 @@ void computeTargets(Context& c) {
     c.targets.push_back(t);
   }
   {
-    const double k = fitExponent(h.sweep("worst", "drives"));
+    const double k = fitExponent(h.sweep("worst", "drives"), kWorstFitFromDrives);
     TargetRow t;
     t.id = "host_worst_exponent";
     t.target = "host: worst case linear in drives (fitted exponent of ns vs drives)";
@@ -487,7 +493,8 @@ void computeTargets(Context& c) {
     t.number = k;
     t.value = std::isnan(k) ? (h.ran ? "-" : "host benchmarks not run") : fmtNum(k, 3);
     t.met = std::isnan(k) ? -1 : std::fabs(k - 1) <= 0.1 ? 1 : 0;
-    t.basis = "least squares of log ns against log drives, cycle/sweep/worst/*/ids16 (11 to 6,500 drives)";
+    t.basis = "least squares of log ns against log drives, cycle/sweep/worst/*/ids16, 100 to 6,500 drives (" +
+              fmtNum(fitExponent(h.sweep("worst", "drives")), 3) + " from 11, where the fixed part still counts)";
     c.targets.push_back(t);
   }
 }
@@ -746,8 +753,10 @@ std::string markdown(Context& c, double seconds) {
       s.row({n0(path[i].x), i < drives.size() ? n0(drives[i].x) : "-", n1(path[i].y),
              i < worst.size() ? n1(worst[i].y) : "-", n2(path[i].y / path[0].y)});
     md << s.str() << "\n";
-    md << "Fitted exponent of worst-case ns against drives: **" << fmtNum(fitExponent(drives), 3)
-       << "** (1 is linear); of the fixed path against elements: " << fmtNum(fitExponent(path), 3)
+    md << "Fitted exponent of worst-case ns against drives, from 100 drives: **"
+       << fmtNum(fitExponent(drives, kWorstFitFromDrives), 3) << "** (1 is linear, 2 quadratic; "
+       << fmtNum(fitExponent(drives), 3) << " from 11 drives, where the fixed part of the cycle still counts); "
+       << "of the fixed path against elements: " << fmtNum(fitExponent(path), 3)
        << " (0 is flat).\n\n";
     md << "Per plan (ns per plan cycle under its scenario, monitor off / on with every event and a counting "
           "callback; text load with the ID directory, as `HostPlanner` loads; image attach):\n\n";
@@ -1023,9 +1032,11 @@ json resultsJson(Context& c, double seconds) {
     for (size_t i = 0; i < e.size(); ++i)
       h["sweep"][shape].push_back({{"elements", e[i].x}, {"drives", i < d.size() ? d[i].x : kNaN}, {"ns_per_cycle", e[i].y}});
   }
-  const double k = fitExponent(c.host.sweep("worst", "drives"));
+  const double k = fitExponent(c.host.sweep("worst", "drives"), kWorstFitFromDrives);
+  const double kAll = fitExponent(c.host.sweep("worst", "drives"));
   const double kp = fitExponent(c.host.sweep("path"));
   h["worst_exponent_vs_drives"] = std::isnan(k) ? json(nullptr) : json(k);
+  h["worst_exponent_vs_drives_all"] = std::isnan(kAll) ? json(nullptr) : json(kAll);
   h["path_exponent_vs_elements"] = std::isnan(kp) ? json(nullptr) : json(kp);
   j["host"] = h;
   for (const PlanItem& p : c.plans)

@@ -129,10 +129,10 @@ std::vector<double> niceTicks(double max, int about) {
   return t;
 }
 
-double fitExponent(const std::vector<Point>& points) {
+double fitExponent(const std::vector<Point>& points, double xFrom) {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (const Point& p : points) {
-    if (!(p.x > 0) || !(p.y > 0)) continue;
+    if (!(p.x > 0) || !(p.y > 0) || p.x < xFrom) continue;
     const double x = std::log(p.x), y = std::log(p.y);
     n += 1;
     sx += x;

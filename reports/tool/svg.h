@@ -44,8 +44,10 @@ std::string logLogChartSvg(const LogLogChart& c);
 
 // 0 and round steps (1, 2 or 5 times a power of ten) up to at least max.
 std::vector<double> niceTicks(double max, int about = 6);
-// The least-squares slope of log y against log x: the exponent k of y ~ x^k.
-// NaN with fewer than two usable points (x, y > 0).
-double fitExponent(const std::vector<Point>& points);
+// The least-squares slope of log y against log x: the exponent k of y ~ x^k,
+// over the points with x >= xFrom. NaN with fewer than two usable points
+// (x, y > 0). A cost a + b*x fits below 1 over a range where a still counts:
+// xFrom leaves out the sizes where the fixed part dominates.
+double fitExponent(const std::vector<Point>& points, double xFrom = 0);
 
 }  // namespace instinct::report
