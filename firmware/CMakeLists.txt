@@ -117,12 +117,15 @@ add_dependencies(link_tests firmware_avr instinct)
 instinct_warnings(link_tests)
 gtest_discover_tests(link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS link TIMEOUT 300)
 
-# fw_bench(NAME PLAN IDS ENGINE MCU [EVENTS] [TWICE] [MAYNOTFIT] [TOODEEP] SCENARIOS...):
+# fw_bench(NAME PLAN IDS ENGINE MCU [EVENTS] [TWICE] [MAYNOTFIT] [TOODEEP] [LENIENT] [SKIPPED:N]
+#          [STRICTFAILS:TEXT] SCENARIOS...):
 # one test of `instinct bench ... --format json` through bench_check.
 # MAYNOTFIT: the plan may be too big for the part's RAM (the bench must then
 # say so); Plan6 with 16-bit IDs built from commands needs more than the
 # 328P's 2 KB today. TOODEEP: the part's build must refuse the plan as
-# nested deeper than its INSTINCT_MAX_DEPTH, saying so.
+# nested deeper than its INSTINCT_MAX_DEPTH, saying so. LENIENT: bench
+# --lenient, SKIPPED:N the refused plan lines it must report skipped.
+# STRICTFAILS:TEXT: without --lenient the bench must fail, saying TEXT.
 function(fw_bench name plan ids engine mcu)
   set(flags)
   set(scenarios)
@@ -135,6 +138,12 @@ function(fw_bench name plan ids engine mcu)
       list(APPEND flags --allow-error "bytes of RAM")
     elseif(a STREQUAL "TOODEEP")
       list(APPEND flags --expect-error "it nests 12 competence/pattern levels, more than this build's 8")
+    elseif(a STREQUAL "LENIENT")
+      list(APPEND scenarios --lenient)
+    elseif(a MATCHES "^SKIPPED:(.*)$")
+      list(APPEND flags --expect-skipped ${CMAKE_MATCH_1})
+    elseif(a MATCHES "^STRICTFAILS:(.*)$")
+      list(APPEND flags --expect-error "${CMAKE_MATCH_1}")
     else()
       list(APPEND scenarios --scenario ${a})
     endif()
@@ -268,4 +277,16 @@ if(EXISTS ${fw_diaplan3})
     fw_bench(diaplan3_${mcu}_core_events ${fw_diaplan3} 8 core ${mcu} EVENTS ${fw_scn}/diaplan3.scn)
     fw_bench(diaplan3_${mcu}_image ${fw_diaplan3} 8 image ${mcu} ${fw_scn}/diaplan3.scn)
   endforeach()
+endif()
+# A plan with lines the 2016 robot skipped (DiaMonitorPlan3's three
+# 'HighByte' lines): --lenient benches it, the AVR refusing and skipping those
+# lines as the robot did; without it the bench refuses the plan.
+set(fw_diamonitor "${INSTINCT_SHARED_PLANS}/robotworld/DiaMonitorPlan3.inst")
+if(EXISTS ${fw_diamonitor})
+  fw_bench(diamonitorplan3_atmega2560_core_lenient ${fw_diamonitor} 16 core atmega2560 LENIENT SKIPPED:3
+           ${fw_scn}/diamonitorplan3.scn)
+  fw_bench(diamonitorplan3_atmega2560_image_lenient ${fw_diamonitor} 16 image atmega2560 LENIENT SKIPPED:0
+           ${fw_scn}/diamonitorplan3.scn)
+  fw_bench(diamonitorplan3_atmega2560_core_strict ${fw_diamonitor} 16 core atmega2560
+           "STRICTFAILS:unknown command 'HighByte'" ${fw_scn}/diamonitorplan3.scn)
 endif()

@@ -5,11 +5,12 @@
 // are never compared with anything.
 //
 //   bench_check --instinct EXE [--twice] [--expect-error TEXT] [--allow-error TEXT]
-//               -- BENCH ARGS...
+//               [--expect-skipped N] -- BENCH ARGS...
 //
 // --twice runs the bench a second time and requires the same JSON (simavr
 // counts are exact). --expect-error requires the bench to fail, saying TEXT;
 // --allow-error lets it fail that way (a plan too big for the part's RAM).
+// --expect-skipped requires N refused plan lines skipped (bench --lenient).
 // Exit status 0 when every check holds.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -111,6 +112,7 @@ void checkHost(const json& j) {
 
 int main(int argc, char** argv) {
   std::string instinct, expectError, allowError;
+  int expectSkipped = -1;
   bool twice = false;
   std::vector<std::string> args;
   int i = 1;
@@ -124,12 +126,14 @@ int main(int argc, char** argv) {
       expectError = argv[++i];
     } else if (a == "--allow-error" && i + 1 < argc) {
       allowError = argv[++i];
+    } else if (a == "--expect-skipped" && i + 1 < argc) {
+      expectSkipped = std::atoi(argv[++i]);
     } else if (a == "--") {
       ++i;
       break;
     } else {
-      std::cerr << "usage: bench_check --instinct EXE [--twice] [--expect-error TEXT] [--allow-error TEXT] -- "
-                   "BENCH ARGS...\n";
+      std::cerr << "usage: bench_check --instinct EXE [--twice] [--expect-error TEXT] [--allow-error TEXT] "
+                   "[--expect-skipped N] -- BENCH ARGS...\n";
       return 2;
     }
   }
@@ -175,6 +179,12 @@ int main(int argc, char** argv) {
              "trace_matches_host for " + (has(s, "file") ? s["file"].get<std::string>() : std::string("?")));
     }
   expect(num(j, "cycles") == cycles && cycles > 0, "cycles is the scenarios' total, and not 0");
+  if (expectSkipped >= 0) {
+    const bool listed = has(j, "skipped_plan_lines") && j["skipped_plan_lines"].is_array();
+    expect(listed && j["skipped_plan_lines"].size() == static_cast<size_t>(expectSkipped),
+           std::to_string(expectSkipped) + " skipped plan lines (was " +
+               (listed ? std::to_string(j["skipped_plan_lines"].size()) : std::string("none listed")) + ")");
+  }
   if (has(j, "target") && j["target"] == "host")
     checkHost(j);
   else

@@ -337,7 +337,10 @@ void Probe::reply(const std::string& l) {
     if (refusal == 7)
       m << ": the plan needs " << asked << " bytes of RAM, " << freeBytes << " are free (" << run->ramBytes
         << " in all)";
-    fail(m.str());
+    if (session->lenient && refusal != 7)
+      run->skipped.push_back(m.str());
+    else
+      fail(m.str());
   } else if (what == "p") {
     int code = 0, kind = 0;
     uint32_t id = 0, field = 0, ref = 0;

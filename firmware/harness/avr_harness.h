@@ -62,6 +62,9 @@ struct Session {
   int idBits = 8;  // the firmware must have been built for this width
   const host::Scenario* scenario = nullptr;
   bool events = false;
+  // A refused plan line is skipped, as the 2016 robot skipped it, instead of
+  // ending the run (a refusal for want of RAM still ends it).
+  bool lenient = false;
   bool profile = false;  // fill Run's profiles (steps the CPU with a check after each instruction)
   uint64_t maxCycles = 8000000000ull;  // 500 s of a 16 MHz part
 };
@@ -98,6 +101,7 @@ struct Run {
   int idBits = 0, monitor = 0, counters = 0;
   int maxDepth = 0;                   // the build's INSTINCT_MAX_DEPTH
   std::vector<std::string> problems;  // SPEC §12 problems the firmware reported, in words
+  std::vector<std::string> skipped;   // lenient: the plan lines the firmware refused, in words
   uint32_t linesTooLong = 0;          // refused as too long (Session::longLines)
   std::string trace;  // trace lines, each with its '\n'
   // Per plan cycle: cycles of the call, of it outside the callbacks, and the

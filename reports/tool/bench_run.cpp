@@ -13,6 +13,7 @@ std::vector<std::string> BenchSpec::command(const std::string& instinct) const {
   for (const std::string& a : {std::string("--target"), target, std::string("--engine"), engine,
                                std::string("--ids"), std::to_string(ids), std::string("--format"), std::string("json")})
     c.push_back(a);
+  if (lenient) c.push_back("--lenient");
   return c;
 }
 

@@ -14,6 +14,7 @@ struct BenchSpec {
   std::string target;  // atmega2560 or atmega328p
   std::string engine;  // core (plan built in RAM from text) or image
   int ids = 8;
+  bool lenient = false;  // --lenient: refused plan lines skipped, as the 2016 robot did
 
   std::vector<std::string> command(const std::string& instinct) const;
   std::string key() const;  // equal for runs that measure the same thing

@@ -306,6 +306,7 @@ std::vector<BenchSpec> avrSpecs(const PlanItem& p) {
         s.target = t;
         s.engine = e;
         s.ids = ids;
+        s.lenient = p.lenient;
         out.push_back(s);
       }
   return out;
@@ -706,7 +707,7 @@ std::string markdown(Context& c, double seconds) {
       continue;
     }
     const json* j = &r->run.bench;
-    a.row({p.label, std::to_string(p.ids()), std::to_string(p.scenarios.size()), n0(at(j, "cycles")),
+    a.row({p.label + (p.lenient ? " (lenient)" : ""), std::to_string(p.ids()), std::to_string(p.scenarios.size()), n0(at(j, "cycles")),
            n0(at(j, "net_cycles.median")), n0(at(j, "net_cycles.max")), n0(at(j, "gross_cycles.median")),
            n0(at(j, "timers_cycles.median")), n0(at(j, "stack_bytes")), n0(at(j, "plan_ram_bytes")),
            n1(at(j, "load_ms")), traceText(r)});
@@ -726,7 +727,7 @@ std::string markdown(Context& c, double seconds) {
                  why(&r)});
         continue;
       }
-      all.row({p.label, r.spec.target, store, std::to_string(r.spec.ids), n0(at(j, "net_cycles.median")),
+      all.row({p.label + (p.lenient ? " (lenient)" : ""), r.spec.target, store, std::to_string(r.spec.ids), n0(at(j, "net_cycles.median")),
                n0(at(j, "net_cycles.max")), n0(at(j, "stack_bytes")), n0(at(j, "plan_ram_bytes")),
                n0(at(j, "static_ram_bytes")), n0(at(j, "ram_untouched_bytes")), n0(at(j, "flash_bytes")),
                n2(at(j, "load_ms")), traceText(&r)});
@@ -1101,8 +1102,6 @@ int runReport(const ReportOptions& options) {
     for (PlanItem& p : c.plans) {
       if (!p.loads) {
         p.avrSkipped = "does not load: " + p.loadError;
-      } else if (p.lenient) {
-        p.avrSkipped = "loads only leniently, which instinct bench does not do";
       } else if (p.scenarios.empty()) {
         p.avrSkipped = "no scenario";
       }

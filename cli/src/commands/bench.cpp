@@ -54,6 +54,7 @@ struct BenchOptions {
   std::string format = "text";
   std::string firmware = INSTINCT_FIRMWARE_DIR;
   bool events = false;
+  bool lenient = false;  // skip refused plan lines, as the 2016 robot did
   int repeat = 0;  // host: 0 picks a number
   bool profile = false;  // AVR: cycles, calls and stack per function
   std::string profileAddresses;  // AVR: and cycles per instruction address, to this file
@@ -104,10 +105,10 @@ std::string triple(const Stats& s, int precision = 0) {
 }
 
 template <class Id>
-std::vector<uint8_t> imageWith(const std::string& text, const std::string& file) {
+std::vector<uint8_t> imageWith(const std::string& text, const std::string& file, bool lenient) {
   host::Diagnostics diags;
   host::HostPlanner<Id> hp;
-  if (!hp.loadText(text, file, false, diags)) return {};
+  if (!hp.loadText(text, file, lenient, diags)) return {};
   std::vector<uint8_t> image(imageBytes(hp.core().counts()));
   image.resize(writeImage(hp.core(), image.data(), image.size()));
   return image;
@@ -115,8 +116,8 @@ std::vector<uint8_t> imageWith(const std::string& text, const std::string& file)
 
 }  // namespace
 
-std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids) {
-  return ids == 16 ? imageWith<uint16_t>(text, file) : imageWith<uint8_t>(text, file);
+std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids, bool lenient) {
+  return ids == 16 ? imageWith<uint16_t>(text, file, lenient) : imageWith<uint8_t>(text, file, lenient);
 }
 
 // --- the plan as the robot receives it ------------------------------------------------
@@ -135,7 +136,7 @@ template <class Id>
 bool load(const BenchOptions& o, Loaded& l) {
   host::Diagnostics diags;
   host::HostPlanner<Id> p;
-  bool ok = host::readPlanFile(o.plan, l.planText, diags) && p.loadText(l.planText, o.plan, false, diags);
+  bool ok = host::readPlanFile(o.plan, l.planText, diags) && p.loadText(l.planText, o.plan, o.lenient, diags);
   l.scenarios.resize(o.scenarios.size());
   for (size_t i = 0; i < o.scenarios.size(); ++i)
     ok = host::loadScenarioFile(o.scenarios[i], IdTraits<Id>::kBits, l.scenarios[i], diags) && ok;
@@ -149,7 +150,7 @@ template <class Id>
 std::string referenceTrace(const BenchOptions& o, const Loaded& l, const host::Scenario& sc) {
   host::Diagnostics diags;
   host::HostPlanner<Id> hp;
-  hp.loadText(l.planText, o.plan, false, diags);
+  hp.loadText(l.planText, o.plan, o.lenient, diags);
   std::vector<uint8_t> image, rt;
   std::unique_ptr<ImagePlanner<Id, RamMem>> ip;
   std::unique_ptr<host::TraceTarget> target;
@@ -172,7 +173,7 @@ std::string referenceTrace(const BenchOptions& o, const Loaded& l, const host::S
 
 template <class Id>
 std::vector<uint8_t> planImage(const BenchOptions& o, const Loaded& l) {
-  return planImageOf(l.planText, o.plan, IdTraits<Id>::kBits);
+  return planImageOf(l.planText, o.plan, IdTraits<Id>::kBits, o.lenient);
 }
 
 struct Report {
@@ -247,13 +248,14 @@ class HostCore {
   HostCore(const HostCore&) = delete;
   HostCore& operator=(const HostCore&) = delete;
 
-  bool buildFromLines(const std::vector<std::string>& lines) {
+  // lenient: a refused line is skipped, as the 2016 robot skipped it.
+  bool buildFromLines(const std::vector<std::string>& lines, bool lenient) {
     PlannerConfig<Id> c;
     c.reserve = reserve;
     c.context = &mem_;
     planner_ = std::make_unique<Planner<Id>>(c);
     for (const std::string& l : lines)
-      if (!runCommand(*planner_, l.data(), l.size()).ok()) return false;
+      if (!runCommand(*planner_, l.data(), l.size()).ok() && !lenient) return false;
     return planner_->check();
   }
   bool attach(const std::vector<uint8_t>& image) {
@@ -310,7 +312,7 @@ double nsSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 template <class Id>
 bool buildHost(const BenchOptions& o, HostCore<Id>& c, const std::vector<std::string>& lines,
                const std::vector<uint8_t>& image) {
-  return o.engine == "image" ? c.attach(image) : c.buildFromLines(lines);
+  return o.engine == "image" ? c.attach(image) : c.buildFromLines(lines, o.lenient);
 }
 
 template <class Id>
@@ -483,6 +485,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     else
       s.planLines = l.lines;
     s.events = o.events;
+    s.lenient = o.lenient;
     s.profile = o.profile || !o.profileAddresses.empty();
     avrbench::Run r = avrbench::run(s);
     if (!r.error.empty()) {
@@ -568,6 +571,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
   }
   j["f_cpu"] = kFcpu;
   j["trace_matches_host"] = rep.matches;
+  if (o.lenient) j["skipped_plan_lines"] = first.skipped;
 
   std::ostringstream h;
   h << "  " << std::left << std::setw(24) << "scenario" << std::right << std::setw(7) << "cycles" << "   "
@@ -583,6 +587,7 @@ int benchAvr(const BenchOptions& o, const Loaded& l, Report& rep) {
     << " callbacks a cycle; net median " << netS.median * 1e6 / kFcpu << " us at 16 MHz)";
   rep.text.push_back(x.str());
   rep.text.push_back("processTimers: " + triple(timerS) + " cycles");
+  for (const std::string& s : first.skipped) rep.text.push_back("skipped (--lenient): " + s);
   std::ostringstream lt;
   lt << "load: " << first.loadCycles << " cycles = " << std::fixed << std::setprecision(2) << loadMs << " ms ("
      << (store == "image" ? std::string("attach the image") : std::to_string(l.lines.size()) + " command lines + check")
@@ -687,6 +692,7 @@ void addBench(CLI::App& app) {
   b->add_option("--format", o->format, "text or json")->check(CLI::IsMember({"text", "json"}));
   b->add_option("--firmware", o->firmware, "folder of the bench firmware ELFs (AVR targets)");
   b->add_flag("--events", o->events, "attach a monitor with every event on (the trace gets the event lines)");
+  b->add_flag("--lenient", o->lenient, "skip refused plan lines with a warning, as the 2016 robot did");
   b->add_option("--repeat", o->repeat, "host: repetitions of the scenarios (default: as many as fit in 0.5 s)")
       ->check(CLI::NonNegativeNumber);
   b->add_flag("--profile", o->profile,
@@ -695,7 +701,7 @@ void addBench(CLI::App& app) {
                  "AVR: write the cycles of each instruction address (hex), by phase, to this file, to read "
                  "against avr-objdump -d");
   b->callback([o] {
-    o->ids = idsFor(o->plan, false, o->ids, "instinct bench");
+    o->ids = idsFor(o->plan, o->lenient, o->ids, "instinct bench");
     setExitCode(o->ids == 8 ? bench<uint8_t>(*o) : bench<uint16_t>(*o));
   });
 }

@@ -25,7 +25,8 @@ std::vector<std::string> commandLines(const std::string& text);
 
 // The binary plan image (image.h) of a plan's text, as the image firmware
 // takes it; empty when the plan does not load.
-std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids);
+// lenient: refused plan lines are skipped (as `--lenient` loads).
+std::vector<uint8_t> planImageOf(const std::string& text, const std::string& file, int ids, bool lenient = false);
 
 // Reads a monitor log (instinct link monitor --log: one JSON object a line,
 // each with at least "cycle" and "event"), calling each(object, line number)
