@@ -481,6 +481,26 @@ TEST(Image_Crc, IsZlibsCrc32) {
   EXPECT_EQ(crc32Of<RamMem>(reinterpret_cast<const uint8_t*>(s), 0), 0u);
 }
 
+// The two-table, byte-at-a-time CRC against the bitwise definition, on
+// every byte value in every position of a run.
+TEST(Image_Crc, AgreesWithTheBitwiseDefinition) {
+  const auto bitwise = [](const std::vector<uint8_t>& v) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (uint8_t b : v) {
+      c ^= b;
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ ((c & 1) ? 0xEDB88320u : 0u);
+    }
+    return ~c;
+  };
+  std::vector<uint8_t> v;
+  uint32_t seed = 12345;
+  for (size_t n = 0; n < 300; ++n) {
+    EXPECT_EQ(crc32Of<RamMem>(v.data(), v.size()), bitwise(v)) << n << " bytes";
+    seed = seed * 1103515245u + 12345u;
+    v.push_back(static_cast<uint8_t>(n < 256 ? n : seed >> 16));
+  }
+}
+
 TEST(Image_Write, RefusesABufferTooSmall) {
   Loaded<> source(kSmall);
   std::vector<uint8_t> img(imageBytes(source.core().counts()) - 1);
