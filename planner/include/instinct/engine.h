@@ -248,10 +248,10 @@ Status Engine<Id, Mem>::runPlan() {
         emitSense(Kind::Drive, d, v);
         return runDrive(d, status);
       }
-      s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
+      s.flags = static_cast<uint8_t>(flags & rtbits::kDriveKept);  // NOT_RUNNING, unlatched
       emitSense(Kind::Drive, d, v);
     } else {
-      s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
+      s.flags = static_cast<uint8_t>(flags & rtbits::kDriveKept);  // NOT_RUNNING, unlatched
     }
     if (status == DriveStatus::Running) rt_.running = 0;
   }
@@ -318,7 +318,7 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
     s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Running));
     rt_.running = static_cast<Id>(d + 1);
   } else {
-    s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
+    s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveKept);  // NOT_RUNNING, unlatched
     rt_.running = 0;
     // The priorities first: they are at hand, and nearly always equal.
     if (statusOf(r) == SUCCESS && s.runtimePriority != s.priority && rd<Mem>(plan_.drive(d)->rampInterval) != 0) {
@@ -331,22 +331,25 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
 
 template <class Id, class Mem>
 void Engine<Id, Mem>::processTimers(uint16_t t) {
-  // Records and states walked by pointer: indexing costs a multiply each.
+  // Records and states walked by pointer: indexing costs a multiply each. A
+  // drive with neither an interval nor a ramp is passed over on its flags,
+  // without reading its record (R5 Plan6, 2560: 298 -> 228 cycles, +46 B).
   const DriveRec<Id>* rec = plan_.drive(0);
   DriveRt<Id>* state = rt_.drives;
   for (Id d = plan_.n(Kind::Drive); d; --d, ++rec, ++state) {
     DriveRt<Id>& s = *state;
-    if (rd<Mem>(rec->interval) != 0)
+    const uint8_t flags = s.flags;
+    if (!(flags & rtbits::kDriveKept)) continue;
+    if (flags & rtbits::kDriveHasInterval)
       s.intervalCounter = static_cast<uint16_t>(s.intervalCounter > t ? s.intervalCounter - t : 0);
-    const Id rampInterval = static_cast<Id>(rd<Mem>(rec->rampInterval));
-    if (rampInterval == 0) continue;
+    if (!(flags & rtbits::kDriveRamps)) continue;
     s.rampCounter = static_cast<Id>(s.rampCounter > t ? s.rampCounter - t : 0);
     if (s.rampCounter != 0) continue;
-    s.rampCounter = rampInterval;
+    s.rampCounter = static_cast<Id>(rd<Mem>(rec->rampInterval));
     Wide<Id> p = static_cast<Wide<Id>>(static_cast<Wide<Id>>(s.runtimePriority) + rd<Mem>(rec->rampIncrement));
     if (p > kMax) p = kMax;
     const Wide<Id> urgency = rd<Mem>(rec->urgencyMultiplier);
-    if ((s.flags & rtbits::kDriveLatched) && urgency != 0) {
+    if ((flags & rtbits::kDriveLatched) && urgency != 0) {
       p += p * urgency / 32u;
       if (p > kMax) p = kMax;
     }

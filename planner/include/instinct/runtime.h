@@ -33,6 +33,8 @@ namespace rtbits {
 constexpr uint8_t kDriveStatus = 0x03;
 constexpr uint8_t kDriveLatched = 0x04;
 constexpr uint8_t kDriveHasInterval = 0x08;  // set at reset: the frequency gate is skipped without it
+constexpr uint8_t kDriveRamps = 0x10;        // set at reset: processTimers skips a drive with neither
+constexpr uint8_t kDriveKept = kDriveHasInterval | kDriveRamps;  // what a change of status keeps
 constexpr uint8_t kCEState = 0x07;  // in a CE's nibble
 constexpr uint8_t kCELatched = 0x08;
 }  // namespace rtbits
@@ -140,7 +142,8 @@ struct Runtime {
     for (size_t i = 0, n = linkedBytes(plan.count); i < n; ++i) p[i] = 0;
     for (Id d = 0; d < plan.n(Kind::Drive); ++d) {
       drives[d].priority = drives[d].runtimePriority = static_cast<Id>(rd<Mem>(plan.drive(d)->priority));
-      if (rd<Mem>(plan.drive(d)->interval)) drives[d].flags = rtbits::kDriveHasInterval;
+      drives[d].flags = static_cast<uint8_t>((rd<Mem>(plan.drive(d)->interval) ? rtbits::kDriveHasInterval : 0) |
+                                             (rd<Mem>(plan.drive(d)->rampInterval) ? rtbits::kDriveRamps : 0));
       order[d] = d;
     }
 #if INSTINCT_COUNTERS
