@@ -78,6 +78,20 @@ class Engine {
   using PathDepth = typename Pick<(INSTINCT_MAX_DEPTH > 255), uint16_t, uint8_t>::type;
 
   void sortDrives();
+  // The first drive in order whose gate and releaser pass (SPEC §4 steps
+  // 2-3), as d and its status before latching; false if none. Inline in
+  // runPlan. Tag<true>: hand-written AVR for 8-bit IDs and a plan in RAM.
+  template <bool b>
+  struct Tag {};
+#if defined(__AVR__) && INSTINCT_AVR_ASM
+  static constexpr bool kAsm = sizeof(Id) == 1 && IsRamMem<Mem>::value;
+#else
+  static constexpr bool kAsm = false;
+#endif
+  __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, Tag<false>);
+#if defined(__AVR__)
+  __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, Tag<true>);
+#endif
   // The released drive and its subtree, inline in runPlan: the cycle then
   // saves the callee-saved registers once. Out of line it cost a second
   // prologue every cycle (AVR: +50 cycles on plans/frequency, +30 on R5's
@@ -215,6 +229,14 @@ Status Engine<Id, Mem>::runPlan() {
   monitorOn_ = monitor_ && monitor_->onEvent && (rt_.globalFlags || rt_.flaggedElements);
 #endif
   if (rt_.orderDirty) sortDrives();
+  Id d;
+  DriveStatus status;
+  if (!releasedDrive(d, status, Tag<kAsm>())) return FAIL;
+  return runDrive(d, status);
+}
+
+template <class Id, class Mem>
+bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<false>) {
   const Id* order = rt_.order;
   // The two arrays' addresses held across the loop: the callback would
   // otherwise have them loaded again for every drive (AVR: R5 median -4,
@@ -222,11 +244,11 @@ Status Engine<Id, Mem>::runPlan() {
   DriveRt<Id>* const drives = rt_.drives;
   const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
   for (Id k = plan_.n(Kind::Drive); k; --k) {
-    const Id d = *order++;
+    d = *order++;
     DriveRt<Id>& s = drives[d];
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const uint8_t flags = s.flags;
-    const DriveStatus status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
+    status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
     const DriveRec<Id>* rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
     // With interval 0 the counter stays 0 and the gate always passes.
     bool pass = true;
@@ -236,17 +258,18 @@ Status Engine<Id, Mem>::runPlan() {
     }
     if (pass) {
       // Step 3: a NOT_RUNNING drive is unlatched first.
+      const DriveStatus st = status;
       const auto latchOf = [&]() __attribute__((always_inline)) {
-        return static_cast<uint8_t>(status == DriveStatus::NotRunning || !(flags & rtbits::kDriveLatched) ? 0
-                                    : status == DriveStatus::Interrupted                              ? 2
-                                                                                                      : 1);
+        return static_cast<uint8_t>(st == DriveStatus::NotRunning || !(flags & rtbits::kDriveLatched) ? 0
+                                    : st == DriveStatus::Interrupted                              ? 2
+                                                                                                  : 1);
       };
       int16_t v;
       pass = checkReleaser<true>(rec->senseID.b, latchOf, v);
       if (pass) {
         s.flags = static_cast<uint8_t>(flags | rtbits::kDriveLatched);
         emitSense(Kind::Drive, d, v);
-        return runDrive(d, status);
+        return true;
       }
       s.flags = static_cast<uint8_t>(flags & rtbits::kDriveHasInterval);  // NOT_RUNNING, unlatched
       emitSense(Kind::Drive, d, v);
@@ -255,8 +278,232 @@ Status Engine<Id, Mem>::runPlan() {
     }
     if (status == DriveStatus::Running) rt_.running = 0;
   }
-  return FAIL;
+  return false;
 }
+
+#if defined(__AVR__)
+// The loop above in AVR assembly, for 8-bit IDs and a plan in RAM. What the
+// loop needs across the sense callback stays in registers the callback saves
+// (the clobbers leave the compiler r2-r17, which the cycle saves once
+// anyway) and in Y, the drive's record, saved here; the callback's pointers
+// are read once a cycle (Env is set between cycles). The assembly leaves the
+// loop after a drive it did not release when there is a Sense event to emit
+// or a RUNNING drive to forget, which the C++ does before going on: one copy
+// of the loop serves the monitor too.
+template <class Id, class Mem>
+bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
+  static_assert(sizeof(DriveRt<Id>) == 6 && sizeof(DriveRec<Id>) == 16, "the offsets below");
+  static_assert(static_cast<uint8_t>(DriveStatus::Running) == 1 && static_cast<uint8_t>(DriveStatus::Interrupted) == 2,
+                "the status tests below");
+  static_assert(CMP_EQ == 0 && CMP_NE == 1 && CMP_GT == 2 && CMP_LT == 3 && CMP_TR == 4 && CMP_FL == 5,
+                "the comparator dispatch below");
+  constexpr uint8_t kStopped = 0x80;  // in flags: not released, the loop left to go on
+  const Id* order = rt_.order;
+  DriveRt<Id>* const drives = rt_.drives;
+  const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
+  int16_t (*const readSense)(void*, uint16_t) = env_.readSense;
+  void* const context = env_.context;
+#if INSTINCT_MONITOR
+  const uint8_t monitorOn = monitorOn_;
+#else
+  const uint8_t monitorOn = 0;
+#endif
+  uint8_t k = plan_.n(Kind::Drive);
+  uint8_t dr, flags;
+  uint16_t sv;  // the drive's state while it is checked, then the value read
+  for (;;) {
+    __asm__ volatile(
+        "push r28\n\t"
+        "push r29\n\t"
+        "tst %[k]\n\t"
+        "brne 1f\n\t"
+        "rjmp 8f\n"
+        // Next drive: d, s = drives + 6d, Y = records + 16d.
+        "1:\n\t"
+        "movw r30, %[order]\n\t"
+        "ld %[d], Z+\n\t"
+        "movw %[order], r30\n\t"
+        "ldi r24, 6\n\t"
+        "mul %[d], r24\n\t"
+        "movw %[sv], r0\n\t"
+        "add %A[sv], %A[drives]\n\t"
+        "adc %B[sv], %B[drives]\n\t"
+        "ldi r24, 16\n\t"
+        "mul %[d], r24\n\t"
+        "movw r28, r0\n\t"
+        "clr r1\n\t"
+        "add r28, %A[records]\n\t"
+        "adc r29, %B[records]\n\t"
+        "movw r30, %[sv]\n\t"
+        "ldd r24, Z+3\n\t"  // runtimePriority 0: this and the rest never run
+        "tst r24\n\t"
+        "brne 10f\n\t"
+        "rjmp 8f\n"
+        "10:\n\t"
+        "ldd %[flags], Z+5\n\t"
+        "sbrc %[flags], 3\n\t"  // kDriveHasInterval
+        "rjmp 5f\n"
+        // The releaser: TR and FL read no sense (v = 0).
+        "2:\n\t"
+        "ldd r24, Y+6\n\t"
+        "cpi r24, 4\n\t"
+        "breq 4f\n\t"
+        "cpi r24, 5\n\t"
+        "breq 4f\n\t"
+        "ldd r22, Y+5\n\t"
+        "ldi r23, 0\n\t"
+        "movw r24, %[context]\n\t"
+        "movw r30, %[readSense]\n\t"
+#if defined(__AVR_HAVE_EIJMP_EICALL__)
+        "eicall\n\t"
+#else
+        "icall\n\t"
+#endif
+        // v in r25:r24, t in r19:r18, the comparator in r20.
+        "ldd r18, Y+7\n\t"
+        "ldd r19, Y+8\n\t"
+        "ldd r20, Y+6\n\t"
+        "cpi r20, 2\n\t"
+        "brsh 3f\n\t"
+        // EQ (0), NE (1): released when (v == t) differs from the code.
+        "ldi r21, 1\n\t"
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "breq 20f\n\t"
+        "clr r21\n"
+        "20:\n\t"
+        "cpse r21, r20\n\t"
+        "rjmp 6f\n\t"
+        "rjmp 7f\n"
+        // GT (2), LT (3); a bad code never releases. Latched (not NOT_RUNNING,
+        // latch bit set): the hysteresis in r27:r26, flexible if INTERRUPTED.
+        "3:\n\t"
+        "cpi r20, 4\n\t"
+        "brsh 7f\n\t"
+        "mov r21, %[flags]\n\t"
+        "andi r21, 3\n\t"
+        "breq 31f\n\t"
+        "sbrs %[flags], 2\n\t"
+        "rjmp 31f\n\t"
+        "ldd r26, Y+9\n\t"
+        "ldd r27, Y+10\n\t"
+        "cpi r21, 2\n\t"
+        "brne 32f\n\t"
+        "ldd r26, Y+11\n\t"
+        "ldd r27, Y+12\n"
+        "32:\n\t"
+        "cpi r20, 3\n\t"
+        "breq 34f\n\t"
+        "sub r18, r26\n\t"  // GT: v > t - h
+        "sbc r19, r27\n\t"
+        "brvc 33f\n\t"
+        "rjmp 35f\n"
+        "34:\n\t"
+        "add r18, r26\n\t"  // LT: v < t + h
+        "adc r19, r27\n\t"
+        "brvc 36f\n"
+        "35:\n\t"  // beyond the int16 range: passed by every value if h > 0
+        "cp r1, r26\n\t"
+        "cpc r1, r27\n\t"
+        "brlt 6f\n\t"
+        "rjmp 7f\n"
+        "31:\n\t"
+        "cpi r20, 3\n\t"
+        "breq 36f\n"
+        "33:\n\t"
+        "cp r18, r24\n\t"
+        "cpc r19, r25\n\t"
+        "brlt 6f\n\t"
+        "rjmp 7f\n"
+        "36:\n\t"
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "brge 7f\n"
+        // Released: latched; sv = v.
+        "6:\n\t"
+        "movw r30, %[sv]\n\t"
+        "mov r20, %[flags]\n\t"
+        "ori r20, 4\n\t"
+        "std Z+5, r20\n\t"
+        "movw %[sv], r24\n\t"
+        "rjmp 9f\n"
+        // TR, FL: v = 0.
+        "4:\n\t"
+        "cpi r24, 4\n\t"
+        "ldi r24, 0\n\t"
+        "ldi r25, 0\n\t"
+        "breq 6b\n"
+        // Not released: NOT_RUNNING, unlatched. Left with sv = v for a Sense
+        // event or for a RUNNING drive.
+        "7:\n\t"
+        "movw r30, %[sv]\n\t"
+        "mov r20, %[flags]\n\t"
+        "andi r20, 8\n\t"
+        "std Z+5, r20\n\t"
+        "mov r20, %[flags]\n\t"
+        "andi r20, 3\n\t"
+        "cpi r20, 1\n\t"
+        "breq 72f\n\t"
+        "tst %[monitorOn]\n\t"
+        "brne 72f\n"
+        "71:\n\t"
+        "dec %[k]\n\t"
+        "breq 8f\n\t"
+        "rjmp 1b\n"
+        "72:\n\t"
+        "dec %[k]\n\t"
+        "movw %[sv], r24\n\t"
+        "mov r20, %[flags]\n\t"
+        "ori r20, 0x80\n\t"  // kStopped
+        "mov %[flags], r20\n\t"
+        "rjmp 9f\n"
+        // The interval gate, skipped for a RUNNING drive; Z = s. The counter
+        // is reloaded when it passes, even if the releaser then fails; closed,
+        // the drive is not RUNNING and reads no sense: no event.
+        "5:\n\t"
+        "mov r20, %[flags]\n\t"
+        "andi r20, 3\n\t"
+        "cpi r20, 1\n\t"
+        "brne 50f\n\t"
+        "rjmp 2b\n"
+        "50:\n\t"
+        "ldd r24, Z+0\n\t"
+        "ldd r25, Z+1\n\t"
+        "or r24, r25\n\t"
+        "brne 51f\n\t"
+        "ldd r24, Y+3\n\t"
+        "ldd r25, Y+4\n\t"
+        "std Z+0, r24\n\t"
+        "std Z+1, r25\n\t"
+        "rjmp 2b\n"
+        "51:\n\t"
+        "mov r20, %[flags]\n\t"
+        "andi r20, 8\n\t"
+        "std Z+5, r20\n\t"
+        "rjmp 71b\n"
+        // None.
+        "8:\n\t"
+        "ldi r24, 0xFF\n\t"
+        "mov %[d], r24\n\t"
+        "clr %[flags]\n"
+        "9:\n\t"
+        "pop r29\n\t"
+        "pop r28"
+        : [order] "+r"(order), [k] "+r"(k), [d] "=&r"(dr), [flags] "=&r"(flags), [sv] "=&r"(sv)
+        : [drives] "r"(drives), [records] "r"(records), [readSense] "r"(readSense), [context] "r"(context),
+          [monitorOn] "r"(monitorOn)
+        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r30", "r31", "memory");
+    if (!(flags & kStopped)) break;
+    emitSense(Kind::Drive, dr, static_cast<int16_t>(sv));
+    if ((flags & rtbits::kDriveStatus) == static_cast<uint8_t>(DriveStatus::Running)) rt_.running = 0;
+  }
+  if (dr == kNone) return false;
+  emitSense(Kind::Drive, dr, static_cast<int16_t>(sv));
+  d = dr;
+  status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
+  return true;
+}
+#endif
 
 // The released drive d: its subtree (SPEC §5-§8), walked without recursion:
 // down through the nodes, each choosing its child element, to an action (or

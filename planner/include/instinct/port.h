@@ -49,6 +49,22 @@ struct RamMem {
   }
 };
 
+// Whether Mem is RamMem: the hand-written AVR paths read the plan with ld.
+template <class Mem>
+struct IsRamMem {
+  static constexpr bool value = false;
+};
+template <>
+struct IsRamMem<RamMem> {
+  static constexpr bool value = true;
+};
+
+// Hand-written AVR assembly for the hottest loops of the plan cycle (8-bit
+// IDs, plan in RAM); 0 keeps the C++, which is the reference everywhere.
+#ifndef INSTINCT_AVR_ASM
+#define INSTINCT_AVR_ASM 1
+#endif
+
 #if defined(__AVR__)
 // Plan bytes in program memory (an image declared PROGMEM).
 struct PgmMem {
