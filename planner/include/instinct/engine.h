@@ -328,7 +328,8 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "push r28\n\t"
         "push r29\n\t"
         "tst %[k]\n\t"
-        "brne 1f\n\t"
+        "brne 1f\n"
+        "80:\n\t"
         "rjmp 8f\n"
         // Next drive: d, s = drives + 6d, Y = records + 16d.
         "1:\n\t"
@@ -349,9 +350,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "movw r30, %[sv]\n\t"
         "ldd r24, Z+3\n\t"  // runtimePriority 0: this and the rest never run
         "tst r24\n\t"
-        "brne 10f\n\t"
-        "rjmp 8f\n"
-        "10:\n\t"
+        "breq 80b\n\t"
         "ldd %[flags], Z+5\n\t"
         "sbrc %[flags], 3\n\t"  // kDriveHasInterval
         "rjmp 5f\n"
@@ -452,10 +451,8 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "mov r20, %[flags]\n\t"
         "andi r20, 8\n\t"
         "std Z+5, r20\n\t"
-        "mov r20, %[flags]\n\t"
-        "andi r20, 3\n\t"
-        "cpi r20, 1\n\t"
-        "breq 72f\n\t"
+        "sbrc %[flags], 0\n\t"  // RUNNING (status 3 does not occur)
+        "rjmp 72f\n\t"
         "tst %[monitorOn]\n\t"
         "brne 72f\n"
         "71:\n\t"
@@ -473,12 +470,8 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         // is reloaded when it passes, even if the releaser then fails; closed,
         // the drive is not RUNNING and reads no sense: no event.
         "5:\n\t"
-        "mov r20, %[flags]\n\t"
-        "andi r20, 3\n\t"
-        "cpi r20, 1\n\t"
-        "brne 50f\n\t"
-        "rjmp 2b\n"
-        "50:\n\t"
+        "sbrc %[flags], 0\n\t"  // RUNNING
+        "rjmp 2b\n\t"
         "ldd r24, Z+0\n\t"
         "ldd r25, Z+1\n\t"
         "or r24, r25\n\t"
