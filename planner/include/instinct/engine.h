@@ -78,6 +78,21 @@ class Engine {
   using PathDepth = typename Pick<(INSTINCT_MAX_DEPTH > 255), uint16_t, uint8_t>::type;
 
   void sortDrives();
+  // The path of runDrive's walk. On the stack, but in static RAM with the
+  // AVR assembly (8-bit IDs, plan in RAM): on the stack it needs a frame,
+  // whose set-up and tear-down cost some 20 cycles a plan cycle and take Y
+  // from the registers (R5 median -29, max -51 cycles). Plan cycles do not
+  // nest: a callback does not run one.
+  template <class I, bool kStatic>
+  struct PathBuf {
+    I a[INSTINCT_MAX_DEPTH];
+    I* at() { return a; }
+  };
+  template <class I>
+  struct PathBuf<I, true> {
+    static I a[INSTINCT_MAX_DEPTH];
+    I* at() { return a; }
+  };
   // The first drive in order whose gate and releaser pass (SPEC §4 steps
   // 2-3), as d and its status before latching; false if none. Inline in
   // runPlan. Tag<true>: hand-written AVR for 8-bit IDs and a plan in RAM.
@@ -198,6 +213,10 @@ class Engine {
   __attribute__((noinline)) bool releases(Id ce, const CERec<Id>* rec);
 };
 
+template <class Id, class Mem>
+template <class I>
+I Engine<Id, Mem>::PathBuf<I, true>::a[INSTINCT_MAX_DEPTH];
+
 // ---------------------------------------------------------------------------
 
 template <class Id, class Mem>
@@ -295,13 +314,14 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<false>) {
 
 #if defined(__AVR__)
 // The loop above in AVR assembly, for 8-bit IDs and a plan in RAM. What the
-// loop needs across the sense callback stays in registers the callback saves
-// (the clobbers leave the compiler r2-r17, which the cycle saves once
-// anyway) and in Y, the drive's record, saved here; the callback's pointers
-// are read once a cycle (Env is set between cycles). The assembly leaves the
-// loop after a drive it did not release when there is a Sense event to emit
-// or a RUNNING drive to forget, which the C++ does before going on: one copy
-// of the loop serves the monitor too.
+// loop needs across the sense callback stays in registers the callback
+// saves: the operands in r2-r15 (constraint "l"), which the cycle saves once
+// anyway, and Y, the drive's record, saved here as it may be the frame
+// pointer; the drive's state is found again for a released drive. The
+// callback's pointers are read once a cycle (Env is set between cycles).
+// The assembly leaves the loop after a drive it did not release when there
+// is a Sense event to emit or a RUNNING drive to forget, which the C++ does
+// before going on: one copy of the loop serves the monitor too.
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
   static_assert(sizeof(DriveRt<Id>) == 6 && sizeof(DriveRec<Id>) == 16, "the offsets below");
@@ -314,7 +334,6 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
   DriveRt<Id>* const drives = rt_.drives;
   const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
   int16_t (*const readSense)(void*, uint16_t) = env_.readSense;
-  void* const context = env_.context;
 #if INSTINCT_MONITOR
   const uint8_t monitorOn = monitorOn_;
 #else
@@ -322,8 +341,9 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
 #endif
   uint8_t k = plan_.n(Kind::Drive);
   uint8_t dr, flags;
-  uint16_t sv;  // the drive's state while it is checked, then the value read
+  uintptr_t cv;  // the callback's context in, the value read out
   for (;;) {
+    cv = reinterpret_cast<uintptr_t>(env_.context);
     __asm__ volatile(
         "push r28\n\t"
         "push r29\n\t"
@@ -331,39 +351,52 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "brne 1f\n"
         "80:\n\t"
         "rjmp 8f\n"
-        // Next drive: d, s = drives + 6d, Y = records + 16d.
+        // TR, FL: v = 0.
+        "4:\n\t"
+        "cpi r24, 4\n\t"
+        "ldi r24, 0\n\t"
+        "ldi r25, 0\n\t"
+        "breq 41f\n\t"
+        "rjmp 7f\n"
+        "41:\n\t"
+        "rjmp 6f\n"
+        // Next drive: d, Z = s = drives + 6d, Y = records + 16d.
         "1:\n\t"
         "movw r30, %[order]\n\t"
         "ld %[d], Z+\n\t"
         "movw %[order], r30\n\t"
         "ldi r24, 6\n\t"
         "mul %[d], r24\n\t"
-        "movw %[sv], r0\n\t"
-        "add %A[sv], %A[drives]\n\t"
-        "adc %B[sv], %B[drives]\n\t"
+        "movw r30, r0\n\t"
         "ldi r24, 16\n\t"
         "mul %[d], r24\n\t"
         "movw r28, r0\n\t"
         "clr r1\n\t"
+        "add r30, %A[drives]\n\t"
+        "adc r31, %B[drives]\n\t"
         "add r28, %A[records]\n\t"
         "adc r29, %B[records]\n\t"
-        "movw r30, %[sv]\n\t"
         "ldd r24, Z+3\n\t"  // runtimePriority 0: this and the rest never run
         "tst r24\n\t"
         "breq 80b\n\t"
         "ldd %[flags], Z+5\n\t"
         "sbrc %[flags], 3\n\t"  // kDriveHasInterval
         "rjmp 5f\n"
-        // The releaser: TR and FL read no sense (v = 0).
+        // The releaser: TR and FL read no sense (v = 0). The drive is stored
+        // not released first, while Z = s: the common outcome then needs no
+        // s after the callback.
         "2:\n\t"
+        "mov r20, %[flags]\n\t"
+        "andi r20, 8\n\t"
+        "std Z+5, r20\n\t"
         "ldd r24, Y+6\n\t"
         "cpi r24, 4\n\t"
-        "breq 4f\n\t"
+        "breq 4b\n\t"
         "cpi r24, 5\n\t"
-        "breq 4f\n\t"
+        "breq 4b\n\t"
         "ldd r22, Y+5\n\t"
         "ldi r23, 0\n\t"
-        "movw r24, %[context]\n\t"
+        "movw r24, %[cv]\n\t"
         "movw r30, %[readSense]\n\t"
 #if defined(__AVR_HAVE_EIJMP_EICALL__)
         "eicall\n\t"
@@ -430,27 +463,22 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "cp r24, r18\n\t"
         "cpc r25, r19\n\t"
         "brge 7f\n"
-        // Released: latched; sv = v.
+        // Released: latched; cv = v.
         "6:\n\t"
-        "movw r30, %[sv]\n\t"
+        "ldi r20, 6\n\t"
+        "mul %[d], r20\n\t"
+        "movw r30, r0\n\t"
+        "clr r1\n\t"
+        "add r30, %A[drives]\n\t"
+        "adc r31, %B[drives]\n\t"
         "mov r20, %[flags]\n\t"
         "ori r20, 4\n\t"
         "std Z+5, r20\n\t"
-        "movw %[sv], r24\n\t"
+        "movw %[cv], r24\n\t"
         "rjmp 9f\n"
-        // TR, FL: v = 0.
-        "4:\n\t"
-        "cpi r24, 4\n\t"
-        "ldi r24, 0\n\t"
-        "ldi r25, 0\n\t"
-        "breq 6b\n"
-        // Not released: NOT_RUNNING, unlatched. Left with sv = v for a Sense
-        // event or for a RUNNING drive.
+        // Not released (stored so above). Left with cv = v for a Sense event
+        // or for a RUNNING drive.
         "7:\n\t"
-        "movw r30, %[sv]\n\t"
-        "mov r20, %[flags]\n\t"
-        "andi r20, 8\n\t"
-        "std Z+5, r20\n\t"
         "sbrc %[flags], 0\n\t"  // RUNNING (status 3 does not occur)
         "rjmp 72f\n\t"
         "tst %[monitorOn]\n\t"
@@ -461,7 +489,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "rjmp 1b\n"
         "72:\n\t"
         "dec %[k]\n\t"
-        "movw %[sv], r24\n\t"
+        "movw %[cv], r24\n\t"
         "mov r20, %[flags]\n\t"
         "ori r20, 0x80\n\t"  // kStopped
         "mov %[flags], r20\n\t"
@@ -494,16 +522,15 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "9:\n\t"
         "pop r29\n\t"
         "pop r28"
-        : [order] "+r"(order), [k] "+r"(k), [d] "=&r"(dr), [flags] "=&r"(flags), [sv] "=&r"(sv)
-        : [drives] "r"(drives), [records] "r"(records), [readSense] "r"(readSense), [context] "r"(context),
-          [monitorOn] "r"(monitorOn)
+        : [order] "+l"(order), [k] "+l"(k), [d] "=&l"(dr), [flags] "=&l"(flags), [cv] "+l"(cv)
+        : [drives] "l"(drives), [records] "l"(records), [readSense] "l"(readSense), [monitorOn] "l"(monitorOn)
         : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r30", "r31", "memory");
     if (!(flags & kStopped)) break;
-    emitSense(Kind::Drive, dr, static_cast<int16_t>(sv));
+    emitSense(Kind::Drive, dr, static_cast<int16_t>(cv));
     if ((flags & rtbits::kDriveStatus) == static_cast<uint8_t>(DriveStatus::Running)) rt_.running = 0;
   }
   if (dr == kNone) return false;
-  emitSense(Kind::Drive, dr, static_cast<int16_t>(sv));
+  emitSense(Kind::Drive, dr, static_cast<int16_t>(cv));
   d = dr;
   status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
   return true;
@@ -528,7 +555,8 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
     }
   }
   executed(Kind::Drive, d);
-  Id path[INSTINCT_MAX_DEPTH];
+  PathBuf<Id, kAsm> buf;
+  Id* const path = buf.at();
   PathDepth depth = 0;
   Id h = static_cast<Id>(rd<Mem>(plan_.drive(d)->child));
   Status r;
