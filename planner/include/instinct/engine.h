@@ -81,7 +81,7 @@ class Engine {
   // The path of runDrive's walk. On the stack, but in static RAM with the
   // AVR assembly (8-bit IDs, plan in RAM): on the stack it needs a frame,
   // whose set-up and tear-down cost some 20 cycles a plan cycle and take Y
-  // from the registers (R5 median -29, max -51 cycles). Plan cycles do not
+  // from the registers (R5 median -22, max -39 cycles). Plan cycles do not
   // nest: a callback does not run one.
   template <class I, bool kStatic>
   struct PathBuf {
