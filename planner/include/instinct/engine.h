@@ -103,15 +103,17 @@ class Engine {
 #else
   static constexpr bool kAsm = false;
 #endif
-  __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, Tag<false>);
+  __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec,
+                                                          Tag<false>);
 #if defined(__AVR__)
-  __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, Tag<true>);
+  __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec,
+                                                          Tag<true>);
 #endif
   // The released drive and its subtree, inline in runPlan: the cycle then
   // saves the callee-saved registers once. Out of line it cost a second
   // prologue every cycle (AVR: +50 cycles on plans/frequency, +30 on R5's
   // median; a separate out-of-line walk, +40 on the R5 median).
-  __attribute__((always_inline)) inline Status runDrive(Id d, DriveStatus status);
+  __attribute__((always_inline)) inline Status runDrive(Id d, DriveStatus status, const DriveRec<Id>* rec);
   // Reads the releaser at rel (SPEC §3) and returns whether it passes; v is
   // the value read (0 for TR/FL). latchOf() gives 0 unlatched, 1 latched, 2
   // latched with the flexible hysteresis (an interrupted drive); it is asked
@@ -262,12 +264,13 @@ Status Engine<Id, Mem>::runPlan() {
   if (rt_.orderDirty) sortDrives();
   Id d;
   DriveStatus status;
-  if (!releasedDrive(d, status, Tag<kAsm>())) return FAIL;
-  return runDrive(d, status);
+  const DriveRec<Id>* rec;  // d's, at hand in the loop (AVR: R5 median -8 cycles)
+  if (!releasedDrive(d, status, rec, Tag<kAsm>())) return FAIL;
+  return runDrive(d, status, rec);
 }
 
 template <class Id, class Mem>
-bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<false>) {
+bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec, Tag<false>) {
   const Id* order = rt_.order;
   // The two arrays' addresses held across the loop: the callback would
   // otherwise have them loaded again for every drive (AVR: R5 median -4,
@@ -280,7 +283,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<false>) {
     if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const uint8_t flags = s.flags;
     status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
-    const DriveRec<Id>* rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
+    rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
     // With interval 0 the counter stays 0 and the gate always passes.
     bool pass = true;
     if ((flags & rtbits::kDriveHasInterval) && status != DriveStatus::Running) {  // the rarer test first
@@ -323,7 +326,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<false>) {
 // is a Sense event to emit or a RUNNING drive to forget, which the C++ does
 // before going on: one copy of the loop serves the monitor too.
 template <class Id, class Mem>
-bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
+bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec, Tag<true>) {
   static_assert(sizeof(DriveRt<Id>) == 6 && sizeof(DriveRec<Id>) == 16, "the offsets below");
   static_assert(static_cast<uint8_t>(DriveStatus::Running) == 1 && static_cast<uint8_t>(DriveStatus::Interrupted) == 2,
                 "the status tests below");
@@ -332,7 +335,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
   constexpr uint8_t kStopped = 0x80;  // in flags: not released, the loop left to go on
   const Id* order = rt_.order;
   DriveRt<Id>* const drives = rt_.drives;
-  const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
+  const uint8_t* records;  // the records in, the released drive's out
   int16_t (*const readSense)(void*, uint16_t) = env_.readSense;
 #if INSTINCT_MONITOR
   const uint8_t monitorOn = monitorOn_;
@@ -344,6 +347,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
   uintptr_t cv;  // the callback's context in, the value read out
   for (;;) {
     cv = reinterpret_cast<uintptr_t>(env_.context);
+    records = plan_.base[kindIndex(Kind::Drive)];
     __asm__ volatile(
         "push r28\n\t"
         "push r29\n\t"
@@ -463,7 +467,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "cp r24, r18\n\t"
         "cpc r25, r19\n\t"
         "brge 7f\n"
-        // Released: latched; cv = v.
+        // Released: latched; cv = v, records = its record (Y).
         "6:\n\t"
         "ldi r20, 6\n\t"
         "mul %[d], r20\n\t"
@@ -475,6 +479,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "ori r20, 4\n\t"
         "std Z+5, r20\n\t"
         "movw %[cv], r24\n\t"
+        "movw %[records], r28\n\t"
         "rjmp 9f\n"
         // Not released (stored so above). Left with cv = v for a Sense event
         // or for a RUNNING drive.
@@ -522,8 +527,9 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
         "9:\n\t"
         "pop r29\n\t"
         "pop r28"
-        : [order] "+l"(order), [k] "+l"(k), [d] "=&l"(dr), [flags] "=&l"(flags), [cv] "+l"(cv)
-        : [drives] "l"(drives), [records] "l"(records), [readSense] "l"(readSense), [monitorOn] "l"(monitorOn)
+        : [order] "+l"(order), [k] "+l"(k), [d] "=&l"(dr), [flags] "=&l"(flags), [cv] "+l"(cv),
+          [records] "+l"(records)
+        : [drives] "l"(drives), [readSense] "l"(readSense), [monitorOn] "l"(monitorOn)
         : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r30", "r31", "memory");
     if (!(flags & kStopped)) break;
     emitSense(Kind::Drive, dr, static_cast<int16_t>(cv));
@@ -531,6 +537,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
   }
   if (dr == kNone) return false;
   emitSense(Kind::Drive, dr, static_cast<int16_t>(cv));
+  rec = reinterpret_cast<const DriveRec<Id>*>(records);
   d = dr;
   status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
   return true;
@@ -544,7 +551,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, Tag<true>) {
 // way down: a node's chosen element is its `current` slot, which nothing
 // below changes (the plan is acyclic, so a node is on the path once).
 template <class Id, class Mem>
-Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
+Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* rec) {
   {
     // status: the drive's, as runPlan read it (latching it left it as it was).
     driveStatus_ = status;
@@ -558,7 +565,7 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status) {
   PathBuf<Id, kAsm> buf;
   Id* const path = buf.at();
   PathDepth depth = 0;
-  Id h = static_cast<Id>(rd<Mem>(plan_.drive(d)->child));
+  Id h = static_cast<Id>(rd<Mem>(rec->child));
   Status r;
   for (;;) {
     const Id nA = plan_.n(Kind::Action);
