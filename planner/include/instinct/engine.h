@@ -355,8 +355,11 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "brne 1f\n"
         "80:\n\t"
         "rjmp 8f\n"
-        // TR, FL: v = 0.
+        // TR, FL: v = 0. Codes 6-255 are bad: they read the sense, then
+        // never release (one test for the common codes 0-3: R5 max -12).
         "4:\n\t"
+        "cpi r24, 6\n\t"
+        "brsh 22f\n\t"
         "cpi r24, 4\n\t"
         "ldi r24, 0\n\t"
         "ldi r25, 0\n\t"
@@ -395,9 +398,8 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "std Z+5, r20\n\t"
         "ldd r24, Y+6\n\t"
         "cpi r24, 4\n\t"
-        "breq 4b\n\t"
-        "cpi r24, 5\n\t"
-        "breq 4b\n\t"
+        "brsh 4b\n"
+        "22:\n\t"
         "ldd r22, Y+5\n\t"
         "ldi r23, 0\n\t"
         "movw r24, %[cv]\n\t"
