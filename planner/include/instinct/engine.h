@@ -103,9 +103,14 @@ class Engine {
 #else
   static constexpr bool kAsm = false;
 #endif
+  // Member templates, so that an explicit instantiation of Engine (as in
+  // firmware/avr/core.cpp) emits no out-of-line copy of them (AVR: the core
+  // library's text -1.4 KB).
+  template <class = void>
   __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec,
                                                           Tag<false>);
 #if defined(__AVR__)
+  template <class = void>
   __attribute__((always_inline)) inline bool releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec,
                                                           Tag<true>);
 #endif
@@ -270,6 +275,7 @@ Status Engine<Id, Mem>::runPlan() {
 }
 
 template <class Id, class Mem>
+template <class>
 bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec, Tag<false>) {
   const Id* order = rt_.order;
   // The two arrays' addresses held across the loop: the callback would
@@ -326,6 +332,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
 // is a Sense event to emit or a RUNNING drive to forget, which the C++ does
 // before going on: one copy of the loop serves the monitor too.
 template <class Id, class Mem>
+template <class>
 bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<Id>*& rec, Tag<true>) {
   static_assert(sizeof(DriveRt<Id>) == 6 && sizeof(DriveRec<Id>) == 16, "the offsets below");
   static_assert(static_cast<uint8_t>(DriveStatus::Running) == 1 && static_cast<uint8_t>(DriveStatus::Interrupted) == 2,
