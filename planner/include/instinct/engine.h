@@ -322,7 +322,9 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
 }
 
 #if defined(__AVR__)
-// The loop above in AVR assembly, for 8-bit IDs and a plan in RAM. What the
+// The loop above in AVR assembly, for 8-bit IDs and a plan in RAM (a drive
+// checked: about 100 cycles of avr-gcc's, 55 here; R5 median -20, max -110,
+// flash -50 with the C++ loop gone). What the
 // loop needs across the sense callback stays in registers the callback
 // saves: the operands in r2-r15 (constraint "l"), which the cycle saves once
 // anyway, and Y, the drive's record, saved here as it may be the frame
