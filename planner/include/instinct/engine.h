@@ -47,6 +47,8 @@ class Engine {
 
   // One plan cycle (SPEC §4). Returns the result of the drive that ran, or
   // FAIL when no drive ran. The plan must be linked and rt reset for it.
+  // Plan cycles do not nest: a callback must not run a plan cycle, of this
+  // planner or another (on AVR, 8-bit IDs, the walk's path is static).
   Status runPlan();
 
   // SPEC §9: advance interval and ramp timers by t units.
@@ -342,6 +344,8 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
   static_assert(CMP_EQ == 0 && CMP_NE == 1 && CMP_GT == 2 && CMP_LT == 3 && CMP_TR == 4 && CMP_FL == 5,
                 "the comparator dispatch below");
   constexpr uint8_t kStopped = 0x80;  // in flags: not released, the loop left to go on
+  static_assert(rtbits::kDriveHasInterval == 1 << 3 && !(rtbits::kDriveKept & (kStopped | rtbits::kDriveStatus)),
+                "the flag bits below");
   const Id* order = rt_.order;
   DriveRt<Id>* const drives = rt_.drives;
   const uint8_t* records;  // the records in, the released drive's out
@@ -403,7 +407,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         // s after the callback.
         "2:\n\t"
         "mov r20, %[flags]\n\t"
-        "andi r20, 8\n\t"
+        "andi r20, %[kept]\n\t"  // NOT_RUNNING, unlatched: kDriveKept
         "std Z+5, r20\n\t"
         "ldd r24, Y+6\n\t"
         "cpi r24, 4\n\t"
@@ -527,7 +531,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "rjmp 2b\n"
         "51:\n\t"
         "mov r20, %[flags]\n\t"
-        "andi r20, 8\n\t"
+        "andi r20, %[kept]\n\t"  // NOT_RUNNING, unlatched: kDriveKept
         "std Z+5, r20\n\t"
         "rjmp 71b\n"
         // None.
@@ -540,7 +544,8 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "pop r28"
         : [order] "+l"(order), [k] "+l"(k), [d] "=&l"(dr), [flags] "=&l"(flags), [cv] "+l"(cv),
           [records] "+l"(records)
-        : [drives] "l"(drives), [readSense] "l"(readSense), [monitorOn] "l"(monitorOn)
+        : [drives] "l"(drives), [readSense] "l"(readSense), [monitorOn] "l"(monitorOn),
+          [kept] "M"(rtbits::kDriveKept)
         : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r30", "r31", "memory");
     if (!(flags & kStopped)) break;
     emitSense(Kind::Drive, dr, static_cast<int16_t>(cv));
