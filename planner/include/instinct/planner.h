@@ -281,9 +281,13 @@ class Planner {
   // Where the next element of a kind is written before addRecord() adds it:
   // the first free record, which no check, link or plan cycle reads, so
   // bytes written there change nothing until then. Null when the kind is full.
-  uint8_t* nextRecord(Kind kind) {
-    const Id i = engine_.plan_.count.n[kindIndex(kind)];
-    return i < cap_.n[kindIndex(kind)] ? rec(kind, i) : nullptr;
+  // Inline, the record's address worked out here: PlanView::record's call
+  // cost 48 cycles a line on AVR.
+  __attribute__((always_inline)) uint8_t* nextRecord(Kind kind) {
+    const uint8_t k = kindIndex(kind);
+    const Id i = engine_.plan_.count.n[k];
+    if (i >= cap_.n[k]) return nullptr;
+    return const_cast<uint8_t*>(engine_.plan_.base[k]) + View::scaled(i, RecordSize<Id>::at(kind));
   }
   // Adds the element whose record bytes are at `record`, what nextRecord(kind)
   // gave (a CE's or APE's parent aside, given here). Refused, the plan
@@ -586,17 +590,25 @@ class Planner {
         swap(e, d);
         swapBytes(slot(e), slot(d), sizeof(Id));
       }
-    // Within each run: priority (order), stably, by adjacent swaps.
+    // Within each run: priority (order), stably, by adjacent swaps, the
+    // records reached by a pointer stepped by their size, where working out
+    // each one's address took two multiplies a compare and two a swap: 3.5k
+    // cycles on AVR, R5 Plan6.
     const bool descending = ces;
-    auto key = [&](Id e) { return readId<Id, RamMem>(swap.record(e) + 2 * sizeof(Id)); };  // priority or order
+    const uint8_t size = swap.size;
     for (Wide<Id> j = from; j < to; ++j) {
-      const Id first = engine_.plan_.nodeFirst(j), end = engine_.plan_.nodeEnd(j);
-      for (Id i = static_cast<Id>(first + 1); i < end; ++i)
-        for (Id m = i; m > first; --m) {
-          const Id a = key(m), b = key(static_cast<Id>(m - 1));
-          if (descending ? a <= b : a >= b) break;
-          swap(m, static_cast<Id>(m - 1));
+      const Id first = readId<Id, RamMem>(firstSlot(j));
+      const Id end = j + 1 < to ? readId<Id, RamMem>(firstSlot(j + 1)) : n;
+      uint8_t* r = swap.record(first) + 2 * sizeof(Id);  // the key: priority or order
+      for (Id i = static_cast<Id>(first + 1); i < end; ++i) {
+        r += size;
+        uint8_t* a = r;
+        for (Id m = i; m > first; --m, a -= size) {
+          const Id ka = readId<Id, RamMem>(a), kb = readId<Id, RamMem>(a - size);
+          if (descending ? ka <= kb : ka >= kb) break;
+          swap.adjacent(a - 2 * sizeof(Id), m);
         }
+      }
     }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
@@ -625,6 +637,15 @@ class Planner {
       swapBytes(record(a), record(b), size);
 #if INSTINCT_MONITOR
       if (rt) swapFlags(a, b);
+#endif
+    }
+    // Record m, at r, and the one before it.
+    __attribute__((always_inline)) void adjacent(uint8_t* r, Id m) const {
+      swapBytes(r - size, r, size);
+#if INSTINCT_MONITOR
+      if (rt) swapFlags(m, static_cast<Id>(m - 1));
+#else
+      (void)m;
 #endif
     }
 #if INSTINCT_MONITOR
