@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -94,6 +95,14 @@ class Rig {
   CommandResult cmd(const std::string& line) {
     replies_.clear();
     return runCommand(planner_, line.data(), line.size(), &output_);
+  }
+  // The same by parseCommand and executeCommand, the way of any target,
+  // without runCommand's own ways for a Planner.
+  CommandResult parsedCmd(const std::string& line) {
+    replies_.clear();
+    ParsedCommand pc;
+    const CommandResult r = parseCommand<Id>(line.data(), line.size(), pc);
+    return r.ok() ? executeCommand(planner_, pc, &output_) : r;
   }
   const std::vector<std::string>& replies() const { return replies_; }
 
@@ -1237,3 +1246,86 @@ TEST(Commands_Record, ARefusedFieldNamesItsColumnWhateverEndsIt) {
   ASSERT_TRUE(rig.cmd("A A 6 7 -8 ").ok());
   EXPECT_EQ(rig.ask("D N 6"), "A A 6 7 -8");
 }
+
+// runCommand on a Planner adds the plain `A` lines a plan file holds by a
+// way of its own (loadLine), and leaves every other line to the scanner:
+// on lines at and around the edges of what it takes (prefixes, blanks,
+// ends, signs, values at their limits, field counts, room, duplicates) it
+// must do what parseCommand and executeCommand do, refusal, field, column
+// and plan alike.
+template <class Id>
+void checkLoadLineAgainstParse() {
+  const char* kPrefix[] = {"A ", "PLAN A ", " A ", "A  ", "PLAN  A ", "A\t", "PLANA "};
+  const char* kSep[] = {" ", "  ", "\t"};
+  const char* kEnd[] = {"", " ", "  ", "//c", " // c", "\r\n", "\n", "\t", "x", "?"};
+  const char* kValue[] = {"0",    "1",     "2",     "9",     "10",    "99",    "254",   "255",  "256",
+                          "6399", "6400",  "6553",  "6554",  "32767", "32768", "63999", "64000", "65535",
+                          "65536", "99999", "-1",   "-0",    "-32768", "-32769", "x",    "3x",   "007"};
+  const std::string kLetters = "APCELD";
+  std::vector<std::string> ends;
+  for (const char* e : kEnd) ends.emplace_back(e);
+  ends.back() = std::string("\0 9", 3);  // a NUL ends the text too
+  Rig<Id> fast, parsed;
+  const char* setup[] = {"R I 9 9 9 9 9 9", "A A 5 7 -3", "A P 6", "A C 7 0"};
+  for (const char* l : setup) {
+    ASSERT_TRUE(fast.cmd(l).ok());
+    ASSERT_TRUE(parsed.parsedCmd(l).ok());
+  }
+  int added = 0;
+  uint32_t seed = 12345;
+  auto next = [&](uint32_t n) {
+    seed = seed * 1103515245u + 12345u;
+    return (seed >> 8) % n;
+  };
+  for (int i = 0; i < 6000; ++i) {
+    const char letter = kLetters[next(6)];
+    Kind kind = Kind::Action;
+    ASSERT_TRUE(kindOfLetter(letter, kind));
+    const uint8_t fields = static_cast<uint8_t>(std::strlen(fieldSpec(kind)));
+    const uint8_t n = static_cast<uint8_t>(next(4) ? fields : next(2) ? fields + 1 : fields - 1);
+    std::string line = kPrefix[next(4) ? 0 : next(7)];
+    line += letter;
+    line += next(8) ? " " : kSep[next(3)];
+    for (uint8_t f = 0; f < n; ++f) {
+      if (f) line += next(8) ? " " : kSep[next(3)];
+      // Mostly small plain values, as plan files have, so that most lines
+      // are added; IDs are new most of the time.
+      if (f == 0 && next(4))
+        line += std::to_string(10 + i % 200);
+      else if (next(3))
+        line += std::to_string(next(4) ? next(10) : next(300));
+      else
+        line += kValue[next(sizeof kValue / sizeof kValue[0])];
+    }
+    line += next(3) ? std::string() : ends[next(static_cast<uint32_t>(ends.size()))];
+    SCOPED_TRACE("line '" + line + "'");
+    const CommandResult a = fast.cmd(line), b = parsed.parsedCmd(line);
+    ASSERT_STREQ(refusalName(a.refusal), refusalName(b.refusal));
+    ASSERT_EQ(+a.field, +b.field);
+    ASSERT_EQ(+a.column, +b.column);
+    ASSERT_EQ(fast.ask("S C"), parsed.ask("S C"));
+    if (a.ok()) ++added;
+    // The element the line names, if any, reads back the same.
+    const std::vector<std::string> w = split(line);
+    const size_t at = w.size() > 1 && w[0] == "PLAN" ? 3 : 2;
+    if (w.size() > at && std::all_of(w[at].begin(), w[at].end(), ::isdigit) && w[at].size() < 6) {
+      const std::string dn = "D N " + w[at];
+      const CommandResult fa = fast.cmd(dn);
+      const std::vector<std::string> ra = fast.replies();
+      const CommandResult fb = parsed.cmd(dn);
+      ASSERT_EQ(fa.ok(), fb.ok());
+      ASSERT_EQ(ra, parsed.replies());
+    }
+    // Room runs out now and then: start again.
+    if (i % 60 == 59) {
+      for (const char* l : setup) {
+        ASSERT_TRUE(fast.cmd(l).ok());
+        ASSERT_TRUE(parsed.parsedCmd(l).ok());
+      }
+    }
+  }
+  EXPECT_EQ(fast.snapshot(), parsed.snapshot());
+  EXPECT_GT(added, 1200);  // the lines the way of its own takes are among them
+}
+TEST(Commands_Record, PlainPlanLinesAsTheScannerTakesThem8Bit) { checkLoadLineAgainstParse<uint8_t>(); }
+TEST(Commands_Record, PlainPlanLinesAsTheScannerTakesThem16Bit) { checkLoadLineAgainstParse<uint16_t>(); }

@@ -485,45 +485,97 @@ __attribute__((noinline)) uint16_t commandColumnOf(const char* line, size_t len)
   return pc.commandColumn;
 }
 
-}  // namespace detail
-
-// The same on a Planner, as a robot loads its plan: an `A` command's fields
-// go straight into the kind's next free record (scanFields), which holds
-// nothing until the command is accepted (Planner::addRecord), so a refused
-// command still changes nothing; with no room the fields are still read,
-// and a bad one is named before the missing room. A line that starts as a
-// plan file writes it, `PLAN A x ` or `A x ` with one space each and x a
-// kind letter, goes there at once: what scanCommand makes of such a start,
-// told in a few compares, where its word tests cost more than all the
-// fields of a short line. The add is here, not in a function of its own:
-// on AVR each call level costs a dozen saved registers.
+// The same on a Planner for every line loadLine leaves: an `A` command's
+// fields go straight into the kind's next free record (scanFields), which
+// holds nothing until the command is accepted (Planner::addRecord), so a
+// refused command still changes nothing; with no room the fields are still
+// read, and a bad one is named before the missing room.
 template <class Id>
-CommandResult runCommand(Planner<Id>& t, const char* line, size_t len, const Output* out = nullptr) {
+__attribute__((noinline)) CommandResult runLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
+  const char* const limit = line + len;
+  const CommandResult r = runAnyCommand(t, line, len, out);
+  if (!(r.field & kAddFields)) return r;
+  const Kind kind = static_cast<Kind>(r.field & ~kAddFields);
+  const char* const p = line + r.column - 1;
+  uint8_t* const slot = t.nextRecord(kind);
+  const CommandResult f = scanFields<Id>(p, limit, fieldSpec(kind), slot, true, line, nullptr);
+  if (!f.ok()) return f;
+  if (!slot) return CommandResult{Refusal::NoRoom, 0, commandColumnOf<Id>(line, len)};
+  const Refusal a = t.addRecord(kind, slot, f.column);
+  if (a == Refusal::None) return CommandResult();
+  // A duplicate ID: field 1, where the first field starts.
+  return CommandResult{a, 1, static_cast<uint16_t>(blanksFrom(p, limit) - line + 1)};
+}
+
+// A plan line as a plan file writes it, `PLAN A x ` or `A x ` with one space
+// each and x a kind letter, then plain numbers in range, blank-separated by
+// spaces, to the end of the text, with room for it and a new ID: added here
+// at once; any other line, or one with anything else in it, is left to
+// runLine, which reads it again from its start. Such a line is what runLine
+// would make of it, found with fewer tests: no tab, sign, comment or line
+// end to look for, and no column to keep, as a line that is refused is read
+// again (AVR, R5 Plan6: a line 846 -> 730 cycles at the median).
+template <class Id>
+__attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
   const char* const limit = line + len;
   const char* p = line;
   uint8_t k = 0;
   if (len >= 4) {
     if (p[0] == 'P' && len >= 9 && p[1] == 'L' && p[2] == 'A' && p[3] == 'N' && p[4] == ' ') p += 5;
-    if (p[0] == 'A' && p[1] == ' ' && p[3] == ' ') k = detail::kindOfLetterPlus1(p[2]);
+    if (p[0] == 'A' && p[1] == ' ' && p[3] == ' ') k = kindOfLetterPlus1(p[2]);
   }
-  Kind kind;
   if (k) {
-    kind = static_cast<Kind>(k - 1);
+    const Kind kind = static_cast<Kind>(k - 1);
+    uint8_t* const slot = t.nextRecord(kind);
     p += 4;
-  } else {
-    const CommandResult r = detail::runAnyCommand(t, line, len, out);
-    if (!(r.field & detail::kAddFields)) return r;
-    kind = static_cast<Kind>(r.field & ~detail::kAddFields);
-    p = line + r.column - 1;
+    if (slot) {
+      uint8_t* w = slot;
+      const char* spec = fieldSpec(kind);
+      uint16_t parent = 0;
+      for (;;) {
+        const char type = static_cast<char>(flashByte(spec++));
+        char c;
+        while ((c = at(p, limit)) == ' ') ++p;
+        uint8_t d = static_cast<uint8_t>(c - '0');
+        if (!type) {
+          if (c) goto other;  // more than the fields, or the limit is not reached (a NUL)
+          break;
+        }
+        if (d > 9) goto other;
+        uint16_t v = d;
+        for (;;) {
+          if (++p == limit) break;
+          d = static_cast<uint8_t>(*p - '0');
+          if (d > 9) {
+            if (*p != ' ') goto other;
+            ++p;
+            break;
+          }
+          if (static_cast<uint8_t>(v >> 8) >= 25) goto other;  // 64000 or more: may overflow
+          v = static_cast<uint16_t>(v * 10 + d);
+        }
+        const uint8_t high = FieldMax<Id>::high(type), top = static_cast<uint8_t>(v >> 8);
+        if (top > high || (high == 1 && v > 1) || (type == 'i' && v == 0)) goto other;
+        if (type == 'p') {
+          parent = v;
+        } else {
+          *w++ = static_cast<uint8_t>(v);
+          if (high > 1) *w++ = top;
+        }
+      }
+      if (t.addRecord(kind, slot, parent) == Refusal::None) return CommandResult();
+    }
   }
-  uint8_t* const slot = t.nextRecord(kind);
-  const CommandResult r = detail::scanFields<Id>(p, limit, fieldSpec(kind), slot, true, line, nullptr);
-  if (!r.ok()) return r;
-  if (!slot) return CommandResult{Refusal::NoRoom, 0, detail::commandColumnOf<Id>(line, len)};
-  const Refusal a = t.addRecord(kind, slot, r.column);
-  if (a == Refusal::None) return CommandResult();
-  // A duplicate ID: field 1, where the first field starts.
-  return CommandResult{a, 1, static_cast<uint16_t>(detail::blanksFrom(p, limit) - line + 1)};
+other:
+  return runLine(t, line, len, out);
+}
+
+}  // namespace detail
+
+// The same on a Planner, as a robot loads its plan (loadLine, runLine).
+template <class Id>
+CommandResult runCommand(Planner<Id>& t, const char* line, size_t len, const Output* out = nullptr) {
+  return detail::loadLine(t, line, len, out);
 }
 
 }  // namespace instinct
