@@ -508,12 +508,12 @@ __attribute__((noinline)) CommandResult runLine(Planner<Id>& t, const char* line
 }
 
 // A plan line as a plan file writes it, `PLAN A x ` or `A x ` with one space
-// each and x a kind letter, then plain numbers in range, blank-separated by
+// each and x a kind letter, then numbers in range, blank-separated by
 // spaces, to the end of the text, with room for it and a new ID: added here
 // at once; any other line, or one with anything else in it, is left to
 // runLine, which reads it again from its start. Such a line is what runLine
-// would make of it, found with fewer tests: no tab, sign, comment or line
-// end to look for, and no column to keep, as a line that is refused is read
+// would make of it, found with fewer tests: no tab, comment or line end to
+// look for, a sign only in a signed field, and no column to keep, as a line that is refused is read
 // again (AVR, R5 Plan6: a line 846 -> 730 cycles at the median).
 template <class Id>
 __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
@@ -533,7 +533,7 @@ __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* lin
       const char* spec = fieldSpec(kind);
       uint16_t parent = 0;
       for (;;) {
-        const char type = static_cast<char>(flashByte(spec++));
+        char type = static_cast<char>(flashByte(spec++));
         char c;
         while ((c = at(p, limit)) == ' ') ++p;
         uint8_t d = static_cast<uint8_t>(c - '0');
@@ -541,7 +541,15 @@ __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* lin
           if (c) goto other;  // more than the fields, or the limit is not reached (a NUL)
           break;
         }
-        if (d > 9) goto other;
+        if (d > 9) {
+          // A sign, of a signed field (a robot's plans have negative action
+          // values): the type becomes the sign, not a flag of its own, which
+          // took a register too many on AVR.
+          if (c != '-' || type != 's') goto other;
+          type = '-';
+          d = static_cast<uint8_t>(at(++p, limit) - '0');
+          if (d > 9) goto other;
+        }
         uint16_t v = d;
         for (;;) {
           if (++p == limit) break;
@@ -554,6 +562,13 @@ __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* lin
           if (static_cast<uint8_t>(v >> 8) >= 25) goto other;  // 64000 or more: may overflow
           v = static_cast<uint16_t>(v * 10 + d);
         }
+        if (type == '-') {
+          if (v > 32768) goto other;
+          v = static_cast<uint16_t>(-v);
+          *w++ = static_cast<uint8_t>(v);
+          *w++ = static_cast<uint8_t>(v >> 8);
+          continue;
+        }
         const uint8_t high = FieldMax<Id>::high(type), top = static_cast<uint8_t>(v >> 8);
         if (top > high || (high == 1 && v > 1) || (type == 'i' && v == 0)) goto other;
         if (type == 'p') {
@@ -563,7 +578,7 @@ __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* lin
           if (high > 1) *w++ = top;
         }
       }
-      if (t.addRecord(kind, slot, parent) == Refusal::None) return CommandResult();
+      if (t.addAt(kind, slot, parent) == Refusal::None) return CommandResult();
     }
   }
 other:

@@ -295,6 +295,11 @@ class Planner {
   // is then null).
   Refusal addRecord(Kind kind, const uint8_t* record, uint16_t parent) {
     if (!record) return Refusal::NoRoom;
+    return addAt(kind, record, parent);
+  }
+  // addRecord with room, inline where a line is added at once (loadLine):
+  // the call and its saved registers cost 45 cycles a line on AVR.
+  __attribute__((always_inline)) Refusal addAt(Kind kind, const uint8_t* record, uint16_t parent) {
     const uint8_t k = kindIndex(kind);
     const Id index = engine_.plan_.count.n[k];
     const Id id = readId<Id, RamMem>(record);
