@@ -457,8 +457,18 @@ class Planner {
     }
     if (!resolve(false, l)) return false;
     resolve(true, l);
-    group(Kind::ActionPatternElement);
-    group(Kind::CompetenceElement);
+    // The lookup's memory, which it is done with, for group's order: an
+    // ID-wide entry per element of a kind (8-bit: a byte per ID in use;
+    // 16-bit: 2 bytes a slot, 5 slots to 4 elements).
+    uint8_t* order = l.element;
+    if (!l.size) {
+      const Id most = engine_.plan_.n(Kind::ActionPatternElement) > engine_.plan_.n(Kind::CompetenceElement)
+                          ? engine_.plan_.n(Kind::ActionPatternElement)
+                          : engine_.plan_.n(Kind::CompetenceElement);
+      order = static_cast<uint8_t*>(__builtin_alloca(static_cast<size_t>(most) * sizeof(Id) + 1));
+    }
+    group(Kind::ActionPatternElement, order);
+    group(Kind::CompetenceElement, order);
     linked_ = true;
     engine_.rt_.carveLinked(engine_.plan_.count, union_ + firstBytes(cap_));
     depth_ = peelPlan(engine_.plan_, engine_.rt_, cfg_.problems);
@@ -564,112 +574,127 @@ class Planner {
   // counting sort (the firsts hold each node's child count from the check
   // pass), then sorts each run by priority descending (order ascending),
   // stably. Monitor flags move with their records. Linear in the plan, as
-  // Dia-exported plans list children in any order.
-  void group(Kind k) {
+  // Dia-exported plans list children in any order, but for the runs' sort.
+  // The order is found first, in `order` (an ID-wide entry per element: the
+  // element that goes to each place, sorted there with the keys in the
+  // parent slots), and then each record moved once, along the cycles of the
+  // order: where the records were swapped into their runs and then sorted
+  // there by swaps: 18.3k -> 14.2k cycles on AVR (R5 Plan6).
+  void group(Kind k, uint8_t* order) {
     const Id n = engine_.plan_.n(k);
     const bool ces = k == Kind::CompetenceElement;
     const Wide<Id> from = ces ? engine_.plan_.n(Kind::ActionPattern) : 0;
     const Wide<Id> to = ces ? engine_.plan_.nodes() : engine_.plan_.n(Kind::ActionPattern);
     uint8_t* const slots = parentSlot(k, 0);  // ID-wide, one per element
     auto slot = [&](Id e) { return slots + static_cast<size_t>(e) * sizeof(Id); };
-    // Firsts from the counts; then each element's destination replaces its
-    // parent, and the firsts, advanced past each run, are shifted back.
-    Id at = 0;
+    auto at = [&](Id d) { return order + static_cast<size_t>(d) * sizeof(Id); };
+    // Firsts from the counts; then each element's place in its run, in plan
+    // order, the firsts, advanced past each run, shifted back.
+    Id first = 0;
     for (Wide<Id> j = from; j < to; ++j) {
       const Id count = readId<Id, RamMem>(firstSlot(j));
-      writeId<Id>(firstSlot(j), at);
-      at = static_cast<Id>(at + count);
+      writeId<Id>(firstSlot(j), first);
+      first = static_cast<Id>(first + count);
     }
     for (Id e = 0; e < n; ++e) {
       uint8_t* f = firstSlot(readId<Id, RamMem>(slot(e)));
       const Id d = readId<Id, RamMem>(f);
       writeId<Id>(f, static_cast<Id>(d + 1));
-      writeId<Id>(slot(e), d);
+      writeId<Id>(at(d), e);
     }
     for (Wide<Id> j = to; j-- > from + 1;) writeId<Id>(firstSlot(j), readId<Id, RamMem>(firstSlot(j - 1)));
     if (to > from) writeId<Id>(firstSlot(from), 0);
-    // Follow each cycle of the permutation.
-    const Swapper swap(*this, k);
-    for (Id e = 0; e < n; ++e)
-      for (Id d; (d = readId<Id, RamMem>(slot(e))) != e;) {
-        swap(e, d);
-        swapBytes(slot(e), slot(d), sizeof(Id));
-      }
-    // Within each run: priority (order), stably, by adjacent swaps, the
-    // records reached by a pointer stepped by their size, where working out
-    // each one's address took two multiplies a compare and two a swap: 3.5k
-    // cycles on AVR, R5 Plan6.
-    const bool descending = ces;
-    const uint8_t size = swap.size;
+    // Each element's key, priority or order, in its parent slot, which the
+    // linked plan holds other state in.
+    Mover move(*this, k);
+    const uint8_t* r = move.record(0) + 2 * sizeof(Id);
+    for (Id e = 0; e < n; ++e, r += move.size) writeId<Id>(slot(e), readId<Id, RamMem>(r));
+    auto key = [&](Id d) { return readId<Id, RamMem>(slot(readId<Id, RamMem>(at(d)))); };
+    // Within each run: by key, stably (insertion).
     for (Wide<Id> j = from; j < to; ++j) {
-      const Id first = readId<Id, RamMem>(firstSlot(j));
+      const Id runFirst = readId<Id, RamMem>(firstSlot(j));
       const Id end = j + 1 < to ? readId<Id, RamMem>(firstSlot(j + 1)) : n;
-      uint8_t* r = swap.record(first) + 2 * sizeof(Id);  // the key: priority or order
-      for (Id i = static_cast<Id>(first + 1); i < end; ++i) {
-        r += size;
-        uint8_t* a = r;
-        for (Id m = i; m > first; --m, a -= size) {
-          const Id ka = readId<Id, RamMem>(a), kb = readId<Id, RamMem>(a - size);
-          if (descending ? ka <= kb : ka >= kb) break;
-          swap.adjacent(a - 2 * sizeof(Id), m);
+      for (Id i = static_cast<Id>(runFirst + 1); i < end; ++i) {
+        const Id e = readId<Id, RamMem>(at(i)), ke = readId<Id, RamMem>(slot(e));
+        Id m = i;
+        for (; m > runFirst; --m) {
+          const Id kb = key(static_cast<Id>(m - 1));
+          if (ces ? ke <= kb : ke >= kb) break;
+          writeId<Id>(at(m), readId<Id, RamMem>(at(static_cast<Id>(m - 1))));
         }
+        writeId<Id>(at(m), e);
       }
+    }
+    // Each record to its place once: along each cycle of the order, place d
+    // takes the record at order[d], the first one held aside.
+    for (Id d = 0; d < n; ++d) {
+      if (readId<Id, RamMem>(at(d)) == d) continue;
+      move.hold(d);
+      Id j = d;
+      for (;;) {
+        const Id from = readId<Id, RamMem>(at(j));
+        writeId<Id>(at(j), j);
+        if (from == d) break;
+        move(from, j);
+        j = from;
+      }
+      move.release(j);
     }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
 #endif
   }
-  // Swaps two records of one kind and their monitor flags; the kind's
-  // addresses and sizes are looked up once.
-  struct Swapper {
+  // Moves records of one kind and their monitor flags: one held aside, the
+  // others copied over; the kind's addresses and sizes are looked up once.
+  struct Mover {
+    static constexpr uint8_t kHeld = RecordSize<Id>::of(Kind::CompetenceElement) > RecordSize<Id>::of(Kind::ActionPatternElement)
+                                         ? RecordSize<Id>::of(Kind::CompetenceElement)
+                                         : RecordSize<Id>::of(Kind::ActionPatternElement);
     uint8_t* records;
     uint8_t size;
+    uint8_t held[kHeld];
 #if INSTINCT_MONITOR
     Runtime<Id>* rt;  // null when no element has flags
     typename Runtime<Id>::G flagsBase;
+    uint8_t heldFlags = 0;
 #endif
-    Swapper(Planner& p, Kind k) : records(p.rec(k, 0)), size(RecordSize<Id>::at(k)) {
+    Mover(Planner& p, Kind k) : records(p.rec(k, 0)), size(RecordSize<Id>::at(k)) {
 #if INSTINCT_MONITOR
       rt = p.engine_.rt_.flaggedElements ? &p.engine_.rt_ : nullptr;
       flagsBase = static_cast<typename Runtime<Id>::G>(p.engine_.rt_.base[kindIndex(k)]);
 #endif
     }
     uint8_t* record(Id i) const { return records + View::scaled(i, size); }
-    // Inline and apart from the flags: the byte swap alone needs no saved
-    // registers, where one body for both cost 60 cycles a swap on AVR.
-    __attribute__((always_inline)) void operator()(Id a, Id b) const {
-      swapBytes(record(a), record(b), size);
+    static void copy(uint8_t* to, const uint8_t* from, uint8_t n) {
+      do *to++ = *from++;
+      while (--n);
+    }
+    void hold(Id i) {
+      copy(held, record(i), size);
 #if INSTINCT_MONITOR
-      if (rt) swapFlags(a, b);
+      if (rt) heldFlags = rt->flagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + i));
 #endif
     }
-    // Record m, at r, and the one before it.
-    __attribute__((always_inline)) void adjacent(uint8_t* r, Id m) const {
-      swapBytes(r - size, r, size);
+    void release(Id i) const {
+      copy(record(i), held, size);
 #if INSTINCT_MONITOR
-      if (rt) swapFlags(m, static_cast<Id>(m - 1));
-#else
-      (void)m;
+      if (rt) rt->setFlagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + i), heldFlags);
+#endif
+    }
+    void operator()(Id from, Id to) const {
+      copy(record(to), record(from), size);
+#if INSTINCT_MONITOR
+      if (rt) moveFlags(from, to);
 #endif
     }
 #if INSTINCT_MONITOR
-    __attribute__((noinline)) void swapFlags(Id a, Id b) const {
-      const auto ga = static_cast<typename Runtime<Id>::G>(flagsBase + a);
-      const auto gb = static_cast<typename Runtime<Id>::G>(flagsBase + b);
-      const uint8_t fa = rt->flagsAt(ga);
-      rt->setFlagsAt(ga, rt->flagsAt(gb));
-      rt->setFlagsAt(gb, fa);
+    __attribute__((noinline)) void moveFlags(Id from, Id to) const {
+      rt->setFlagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + to),
+                     rt->flagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + from)));
     }
 #endif
   };
-  __attribute__((always_inline)) static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
-    do {
-      const uint8_t t = *a;
-      *a++ = *b;
-      *b++ = t;
-    } while (--n);
-  }
 
   // Linked form -> build form.
   void unlink() {
