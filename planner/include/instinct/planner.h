@@ -455,8 +455,8 @@ class Planner {
         detail::fillSlots(engine_.plan_, reinterpret_cast<uint16_t*>(l.element), l.size);
       }
     }
-    if (!resolve(false, l)) return false;
-    resolve(true, l);
+    if (!resolve(l)) return false;
+    convert(l);
     // The lookup's memory, which it is done with, for group's order: an
     // ID-wide entry per element of a kind (8-bit: a byte per ID in use;
     // 16-bit: 2 bytes a slot, 5 slots to 4 elements).
@@ -500,10 +500,9 @@ class Planner {
   }
   uint8_t* firstSlot(Wide<Id> node) { return union_ + node * sizeof(Id); }
 
-  // SPEC §12 references. The check pass reports each problem and counts
-  // every node's children (in the node firsts); the convert pass (on a plan
-  // that passed) turns parents into node numbers and children into handles.
-  bool resolve(bool convert, const Lookup& lookup) {
+  // SPEC §12 references: reports each problem and counts every node's
+  // children (in the node firsts); convert() then turns them into handles.
+  bool resolve(const Lookup& lookup) {
     const Lookup l = lookup;  // a copy -Os keeps in registers, not read through the reference per lookup
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
@@ -511,13 +510,11 @@ class Planner {
       ok = false;
     };
     const Elem nodes = static_cast<Elem>(engine_.plan_.nodes());
-    if (!convert) {
-      if (engine_.plan_.n(Kind::Drive) == 0) {
-        cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
-        ok = false;
-      }
-      for (Elem j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
+    if (engine_.plan_.n(Kind::Drive) == 0) {
+      cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
+      ok = false;
     }
+    for (Elem j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
     const Elem nA = engine_.plan_.n(Kind::Action);
     const Elem handles = static_cast<Elem>(nA + nodes);  // Actions, Patterns, Competences
     static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
@@ -538,8 +535,6 @@ class Planner {
         const Elem g = elementOf(l, child);
         if (g >= handles)
           problem(g == kNoElement ? ProblemCode::MissingChild : ProblemCode::WrongChildKind, k, i, isDrive ? 2 : 3, child);
-        else if (convert)
-          writeId<Id>(childAt, static_cast<uint16_t>(g));
         if (isDrive) continue;
         uint8_t* const at = parentAt;
         parentAt += sizeof(Id);
@@ -550,15 +545,11 @@ class Planner {
           continue;
         }
         const Elem node = static_cast<Elem>(pg - nA);
-        if (convert)
-          writeId<Id>(at, static_cast<uint16_t>(node));
-        else
-          writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
+        writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
       }
     }
     // Empty competences, then empty patterns.
-    if (!convert)
-      for (Wide<Id> m = engine_.plan_.n(Kind::ActionPattern); m < nodes + engine_.plan_.n(Kind::ActionPattern); ++m) {
+    for (Wide<Id> m = engine_.plan_.n(Kind::ActionPattern); m < nodes + engine_.plan_.n(Kind::ActionPattern); ++m) {
         const Wide<Id> j = static_cast<Wide<Id>>(m < nodes ? m : m - nodes);
         if (!readId<Id, RamMem>(firstSlot(j))) {
           const bool pattern = engine_.plan_.nodeIsPattern(j);
@@ -568,6 +559,29 @@ class Planner {
         }
       }
     return ok;
+  }
+
+  // On a plan resolve() passed: each child becomes its handle, each parent
+  // its node number. A pass of its own, with none of the checks: half the
+  // cycles of resolve's loop on AVR, where one loop did both.
+  void convert(const Lookup& lookup) {
+    const Lookup l = lookup;
+    const Elem nA = engine_.plan_.n(Kind::Action);
+    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
+                                                         kindIndex(Kind::ActionPatternElement)};
+    for (uint8_t w = 0; w < 3; ++w) {
+      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      const Id n = engine_.plan_.n(k);
+      if (n == 0) continue;  // its base may be null
+      const uint8_t stride = RecordSize<Id>::at(k);
+      uint8_t* childAt = rec(k, 0) + sizeof(Id);
+      for (Id i = 0; i < n; ++i, childAt += stride)
+        writeId<Id>(childAt, static_cast<uint16_t>(elementOf(l, readId<Id, RamMem>(childAt))));
+      if (k == Kind::Drive) continue;
+      uint8_t* parentAt = parentSlot(k, 0);
+      for (Id i = 0; i < n; ++i, parentAt += sizeof(Id))
+        writeId<Id>(parentAt, static_cast<uint16_t>(elementOf(l, readId<Id, RamMem>(parentAt)) - nA));
+    }
   }
 
   // Groups CE (APE) records under their parent node, plan order kept, by a
