@@ -569,13 +569,21 @@ __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* lin
           *w++ = static_cast<uint8_t>(v >> 8);
           continue;
         }
-        const uint8_t high = FieldMax<Id>::high(type), top = static_cast<uint8_t>(v >> 8);
-        if (top > high || (high == 1 && v > 1) || (type == 'i' && v == 0)) goto other;
+        // Most values are below 256, which every type takes but a flag
+        // (0 or 1) and an ID (not 0): the largest value is looked up only
+        // for the others.
+        const uint8_t top = static_cast<uint8_t>(v >> 8);
+        if (top == 0) {
+          if (type == 'b' ? v > 1 : type == 'i' && v == 0) goto other;
+        } else {
+          const uint8_t high = FieldMax<Id>::high(type);
+          if (top > high || high == 1) goto other;  // high 1: a flag
+        }
         if (type == 'p') {
           parent = v;
         } else {
           *w++ = static_cast<uint8_t>(v);
-          if (high > 1) *w++ = top;
+          if (fieldWidth<Id>(type) == 2) *w++ = top;
         }
       }
       if (t.addAt(kind, slot, parent) == Refusal::None) return CommandResult();
