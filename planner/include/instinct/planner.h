@@ -591,9 +591,9 @@ class Planner {
   // Dia-exported plans list children in any order, but for the runs' sort.
   // The order is found first, in `order` (an ID-wide entry per element: the
   // element that goes to each place, sorted there with the keys in the
-  // parent slots), and then each record moved once, along the cycles of the
-  // order: where the records were swapped into their runs and then sorted
-  // there by swaps: 18.3k -> 14.2k cycles on AVR (R5 Plan6).
+  // parent slots), and then the records swapped along the cycles of the
+  // order, each once: where they were swapped into their runs and then
+  // sorted there by swaps: 18.3k -> 14.0k cycles on AVR (R5 Plan6).
   void group(Kind k, uint8_t* order) {
     const Id n = engine_.plan_.n(k);
     const bool ces = k == Kind::CompetenceElement;
@@ -620,7 +620,7 @@ class Planner {
     if (to > from) writeId<Id>(firstSlot(from), 0);
     // Each element's key, priority or order, in its parent slot, which the
     // linked plan holds other state in.
-    Mover move(*this, k);
+    const Mover move(*this, k);
     const uint8_t* r = move.record(0) + 2 * sizeof(Id);
     for (Id e = 0; e < n; ++e, r += move.size) writeId<Id>(slot(e), readId<Id, RamMem>(r));
     auto key = [&](Id d) { return readId<Id, RamMem>(slot(readId<Id, RamMem>(at(d)))); };
@@ -639,21 +639,18 @@ class Planner {
         writeId<Id>(at(m), e);
       }
     }
-    // Each record to its place once: along each cycle of the order, place d
-    // takes the record at order[d], the first one held aside.
-    for (Id d = 0; d < n; ++d) {
-      if (readId<Id, RamMem>(at(d)) == d) continue;
-      move.hold(d);
-      Id j = d;
-      for (;;) {
+    // Each record to its place: along each cycle of the order, place d
+    // takes the record at order[d] by a swap, which leaves the one it held
+    // where the next swap takes it from. Swaps, not a record held aside:
+    // no stack for it.
+    for (Id d = 0; d < n; ++d)
+      for (Id j = d;;) {
         const Id from = readId<Id, RamMem>(at(j));
         writeId<Id>(at(j), j);
         if (from == d) break;
-        move(from, j);
+        move(j, from);
         j = from;
       }
-      move.release(j);
-    }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
@@ -661,17 +658,14 @@ class Planner {
   }
   // Moves records of one kind and their monitor flags: one held aside, the
   // others copied over; the kind's addresses and sizes are looked up once.
+  // Swaps two records of one kind and their monitor flags; the kind's
+  // addresses and sizes are looked up once.
   struct Mover {
-    static constexpr uint8_t kHeld = RecordSize<Id>::of(Kind::CompetenceElement) > RecordSize<Id>::of(Kind::ActionPatternElement)
-                                         ? RecordSize<Id>::of(Kind::CompetenceElement)
-                                         : RecordSize<Id>::of(Kind::ActionPatternElement);
     uint8_t* records;
     uint8_t size;
-    uint8_t held[kHeld];
 #if INSTINCT_MONITOR
     Runtime<Id>* rt;  // null when no element has flags
     typename Runtime<Id>::G flagsBase;
-    uint8_t heldFlags = 0;
 #endif
     Mover(Planner& p, Kind k) : records(p.rec(k, 0)), size(RecordSize<Id>::at(k)) {
 #if INSTINCT_MONITOR
@@ -680,32 +674,28 @@ class Planner {
 #endif
     }
     uint8_t* record(Id i) const { return records + View::scaled(i, size); }
-    static void copy(uint8_t* to, const uint8_t* from, uint8_t n) {
-      do *to++ = *from++;
-      while (--n);
-    }
-    void hold(Id i) {
-      copy(held, record(i), size);
+    // Inline and apart from the flags: the byte swap alone needs no saved
+    // registers, where one body for both cost 60 cycles a swap on AVR.
+    __attribute__((always_inline)) void operator()(Id a, Id b) const {
+      uint8_t* x = record(a);
+      uint8_t* y = record(b);
+      uint8_t n = size;
+      do {
+        const uint8_t t = *x;
+        *x++ = *y;
+        *y++ = t;
+      } while (--n);
 #if INSTINCT_MONITOR
-      if (rt) heldFlags = rt->flagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + i));
-#endif
-    }
-    void release(Id i) const {
-      copy(record(i), held, size);
-#if INSTINCT_MONITOR
-      if (rt) rt->setFlagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + i), heldFlags);
-#endif
-    }
-    void operator()(Id from, Id to) const {
-      copy(record(to), record(from), size);
-#if INSTINCT_MONITOR
-      if (rt) moveFlags(from, to);
+      if (rt) swapFlags(a, b);
 #endif
     }
 #if INSTINCT_MONITOR
-    __attribute__((noinline)) void moveFlags(Id from, Id to) const {
-      rt->setFlagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + to),
-                     rt->flagsAt(static_cast<typename Runtime<Id>::G>(flagsBase + from)));
+    __attribute__((noinline)) void swapFlags(Id a, Id b) const {
+      const auto ga = static_cast<typename Runtime<Id>::G>(flagsBase + a);
+      const auto gb = static_cast<typename Runtime<Id>::G>(flagsBase + b);
+      const uint8_t fa = rt->flagsAt(ga);
+      rt->setFlagsAt(ga, rt->flagsAt(gb));
+      rt->setFlagsAt(gb, fa);
     }
 #endif
   };
