@@ -150,17 +150,13 @@ __attribute__((noinline)) inline CommandResult refusalIn(Refusal r, uint8_t fiel
 }
 
 // The fields of a command, spec giving their types, from p; s is the line,
-// for columns. With `record`, each goes to out as the bytes of its record
-// field (fieldWidth), except a parent, and nowhere when out is null (an
-// `A` command with no room, read for its refusal); otherwise each goes to out
-// as a uint16_t (pc.v), and its column to col unless col is null. A success
-// has no field or column to name, so it returns in them the number of fields
-// read and the parent read. Out of line and with few live values, so that
+// for columns. Each goes to out as a uint16_t (pc.v), and its column to col
+// (pc.col). A success has no field or column to name, so it returns in them
+// the number of fields read. Out of line and with few live values, so that
 // they stay in registers on AVR, and all in registers: no frame.
 template <class Id>
-__attribute__((noinline)) CommandResult scanFields(const char* p, const char* const limit, const char* spec, uint8_t* out,
-                                                   bool record, const char* const s, uint16_t* col) {
-  uint16_t parent = 0;
+__attribute__((noinline)) CommandResult scanFields(const char* p, const char* const limit, const char* spec, uint16_t* out,
+                                                   const char* const s, uint16_t* col) {
   for (uint8_t field = 1;; ++field) {
     const char type = static_cast<char>(flashByte(spec++));
     char c;
@@ -170,7 +166,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
     if (d > 9) {  // not a digit: the end of the text, a sign, or no number
       if (endsText(c, p, limit)) {
         if (type) return refusalAt(Refusal::MissingField, field, s, p);
-        return CommandResult{Refusal::None, static_cast<uint8_t>(field - 1), parent};
+        return CommandResult{Refusal::None, static_cast<uint8_t>(field - 1), 0};
       }
       if (!type) return refusalAt(Refusal::ExtraField, field, s, p);
       if (c != '-') return refusalAt(Refusal::NotANumber, field, s, p);
@@ -180,7 +176,7 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
     } else if (!type) {
       return refusalAt(Refusal::ExtraField, field, s, p);
     }
-    if (col) col[field - 1] = static_cast<uint16_t>(p - negative - s + 1);
+    col[field - 1] = static_cast<uint16_t>(p - negative - s + 1);
     uint16_t v = d;
     bool big = false;  // beyond 65535
     for (;;) {
@@ -210,25 +206,14 @@ __attribute__((noinline)) CommandResult scanFields(const char* p, const char* co
     }
     // p - 1 is in the field: its last digit, or the blank just passed.
     if (big || (type == 'i' && v == 0)) return refusalIn(Refusal::OutOfRange, field, s, p - 1);
-    if (!record) {
-      __builtin_memcpy(out, &v, sizeof v);  // pc.v[f]
-      out += sizeof v;
-    } else if (type == 'p') {
-      parent = v;
-    } else if (out) {
-      *out++ = static_cast<uint8_t>(v);
-      if (high > 1) *out++ = static_cast<uint8_t>(v >> 8);
-    }
+    *out++ = v;
   }
 }
 
-// The scanner behind parseCommand and runCommand: the command's words, then
-// its fields (scanFields). For runCommand on a Planner (atFields), an `A`
-// command stops after its words: its fields go straight into the plan's
-// next free record (runCommand), and the success's column is where they
-// start. One instantiation serves both, as the core's flash is budgeted.
+// The scanner behind parseCommand: the command's words, then its fields
+// (scanFields).
 template <class Id>
-__attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, ParsedCommand& pc, bool atFields) {
+__attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, ParsedCommand& pc) {
   pc.group = 0;
   pc.letter = 0;
   pc.n = 0;
@@ -271,14 +256,9 @@ __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, P
   else
     spec = commandSpec(group, letter);
   if (!spec) return unknown;
-  if (atFields && group == 'A') {
-    pc.group = group;
-    pc.kind = kind;
-    return CommandResult{Refusal::None, 0, static_cast<uint16_t>(p - s + 1)};
-  }
   p = blanksFrom(p, limit);
   pc.col[0] = static_cast<uint16_t>(p - s + 1);
-  const CommandResult r = scanFields<Id>(p, limit, spec, reinterpret_cast<uint8_t*>(pc.v), false, s, pc.col);
+  const CommandResult r = scanFields<Id>(p, limit, spec, pc.v, s, pc.col);
   if (!r.ok()) return r;
   pc.n = r.field;
   pc.group = group;
@@ -294,7 +274,7 @@ __attribute__((noinline)) CommandResult scanCommand(const char* s, size_t len, P
 // handled here; a refusal names the field and its column.
 template <class Id>
 CommandResult parseCommand(const char* s, size_t len, ParsedCommand& pc) {
-  return detail::scanCommand<Id>(s, len, pc, false);
+  return detail::scanCommand<Id>(s, len, pc);
 }
 
 namespace detail {
@@ -462,49 +442,17 @@ CommandResult runCommand(Target& t, const char* line, size_t len, const Output* 
 
 namespace detail {
 
-// What runAnyCommand gives for an `A` command: its kind in `field`, with
-// this bit (a refusal's field is at most kMaxFields + 1), and where its
-// fields start in `column`, for runCommand to add it.
-constexpr uint8_t kAddFields = 0x80;
-
-// runCommand on a Planner, every line but those it adds at once.
-template <class Id>
-__attribute__((noinline)) CommandResult runAnyCommand(Planner<Id>& t, const char* line, size_t len, const Output* out) {
-  ParsedCommand pc;
-  const CommandResult r = scanCommand<Id>(line, len, pc, true);
-  if (!r.ok()) return r;
-  if (pc.group == 'A') return CommandResult{Refusal::None, static_cast<uint8_t>(kAddFields | kindIndex(pc.kind)), r.column};
-  return executeOther(t, pc, out);
-}
-
-// The column of the command letter, for a refusal off the common path.
-template <class Id>
-__attribute__((noinline)) uint16_t commandColumnOf(const char* line, size_t len) {
-  ParsedCommand pc;
-  scanCommand<Id>(line, len, pc, true);
-  return pc.commandColumn;
-}
-
-// The same on a Planner for every line loadLine leaves: an `A` command's
-// fields go straight into the kind's next free record (scanFields), which
-// holds nothing until the command is accepted (Planner::addRecord), so a
-// refused command still changes nothing; with no room the fields are still
-// read, and a bad one is named before the missing room.
+// runCommand on a Planner for every line loadLine leaves: as on any target
+// (parseCommand, executeCommand), where an `A` command is added from the
+// parsed command (Planner::addFields), which changes nothing when it is
+// refused. The few lines that come here need not be fast, and the core's
+// flash is budgeted.
 template <class Id>
 __attribute__((noinline)) CommandResult runLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
-  const char* const limit = line + len;
-  const CommandResult r = runAnyCommand(t, line, len, out);
-  if (!(r.field & kAddFields)) return r;
-  const Kind kind = static_cast<Kind>(r.field & ~kAddFields);
-  const char* const p = line + r.column - 1;
-  uint8_t* const slot = t.nextRecord(kind);
-  const CommandResult f = scanFields<Id>(p, limit, fieldSpec(kind), slot, true, line, nullptr);
-  if (!f.ok()) return f;
-  if (!slot) return CommandResult{Refusal::NoRoom, 0, commandColumnOf<Id>(line, len)};
-  const Refusal a = t.addRecord(kind, slot, f.column);
-  if (a == Refusal::None) return CommandResult();
-  // A duplicate ID: field 1, where the first field starts.
-  return CommandResult{a, 1, static_cast<uint16_t>(blanksFrom(p, limit) - line + 1)};
+  ParsedCommand pc;
+  const CommandResult r = parseCommand<Id>(line, len, pc);
+  if (!r.ok()) return r;
+  return executeCommand(t, pc, out);
 }
 
 // A plan line as a plan file writes it, `PLAN A x ` or `A x ` with one space

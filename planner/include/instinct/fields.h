@@ -25,8 +25,9 @@ inline const char* fieldSpec(Kind k) {
   return static_cast<const char*>(flashPointer(kSpecs + kindIndex(k)));
 }
 
+// Inline: a few compares, where its call took 50 cycles on AVR.
 template <class Id>
-constexpr uint8_t fieldWidth(char type) {
+__attribute__((always_inline)) constexpr uint8_t fieldWidth(char type) {
   return type == 'c' || type == 'b' ? 1 : type == 'u' || type == 's' ? 2 : sizeof(Id);
 }
 
