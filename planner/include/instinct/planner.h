@@ -281,9 +281,13 @@ class Planner {
   // Where the next element of a kind is written before addRecord() adds it:
   // the first free record, which no check, link or plan cycle reads, so
   // bytes written there change nothing until then. Null when the kind is full.
-  uint8_t* nextRecord(Kind kind) {
-    const Id i = engine_.plan_.count.n[kindIndex(kind)];
-    return i < cap_.n[kindIndex(kind)] ? rec(kind, i) : nullptr;
+  // Inline, the record's address worked out here: PlanView::record's call
+  // cost 48 cycles a line on AVR.
+  __attribute__((always_inline)) uint8_t* nextRecord(Kind kind) {
+    const uint8_t k = kindIndex(kind);
+    const Id i = engine_.plan_.count.n[k];
+    if (i >= cap_.n[k]) return nullptr;
+    return const_cast<uint8_t*>(engine_.plan_.base[k]) + View::scaled(i, RecordSize<Id>::at(kind));
   }
   // Adds the element whose record bytes are at `record`, what nextRecord(kind)
   // gave (a CE's or APE's parent aside, given here). Refused, the plan
@@ -291,6 +295,11 @@ class Planner {
   // is then null).
   Refusal addRecord(Kind kind, const uint8_t* record, uint16_t parent) {
     if (!record) return Refusal::NoRoom;
+    return addAt(kind, record, parent);
+  }
+  // addRecord with room, inline where a line is added at once (loadLine):
+  // the call and its saved registers cost 45 cycles a line on AVR.
+  __attribute__((always_inline)) Refusal addAt(Kind kind, const uint8_t* record, uint16_t parent) {
     const uint8_t k = kindIndex(kind);
     const Id index = engine_.plan_.count.n[k];
     const Id id = readId<Id, RamMem>(record);
@@ -446,10 +455,20 @@ class Planner {
         detail::fillSlots(engine_.plan_, reinterpret_cast<uint16_t*>(l.element), l.size);
       }
     }
-    if (!resolve(false, l)) return false;
-    resolve(true, l);
-    group(Kind::ActionPatternElement);
-    group(Kind::CompetenceElement);
+    if (!resolve(l)) return false;
+    convert(l);
+    // The lookup's memory, which it is done with, for group's order: an
+    // ID-wide entry per element of a kind (8-bit: a byte per ID in use;
+    // 16-bit: 2 bytes a slot, 5 slots to 4 elements).
+    uint8_t* order = l.element;
+    if (!l.size) {
+      const Id most = engine_.plan_.n(Kind::ActionPatternElement) > engine_.plan_.n(Kind::CompetenceElement)
+                          ? engine_.plan_.n(Kind::ActionPatternElement)
+                          : engine_.plan_.n(Kind::CompetenceElement);
+      order = static_cast<uint8_t*>(__builtin_alloca(static_cast<size_t>(most) * sizeof(Id) + 1));
+    }
+    group(Kind::ActionPatternElement, order);
+    group(Kind::CompetenceElement, order);
     linked_ = true;
     engine_.rt_.carveLinked(engine_.plan_.count, union_ + firstBytes(cap_));
     depth_ = peelPlan(engine_.plan_, engine_.rt_, cfg_.problems);
@@ -481,10 +500,9 @@ class Planner {
   }
   uint8_t* firstSlot(Wide<Id> node) { return union_ + node * sizeof(Id); }
 
-  // SPEC §12 references. The check pass reports each problem and counts
-  // every node's children (in the node firsts); the convert pass (on a plan
-  // that passed) turns parents into node numbers and children into handles.
-  bool resolve(bool convert, const Lookup& lookup) {
+  // SPEC §12 references: reports each problem and counts every node's
+  // children (in the node firsts); convert() then turns them into handles.
+  bool resolve(const Lookup& lookup) {
     const Lookup l = lookup;  // a copy -Os keeps in registers, not read through the reference per lookup
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
@@ -492,13 +510,11 @@ class Planner {
       ok = false;
     };
     const Elem nodes = static_cast<Elem>(engine_.plan_.nodes());
-    if (!convert) {
-      if (engine_.plan_.n(Kind::Drive) == 0) {
-        cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
-        ok = false;
-      }
-      for (Elem j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
+    if (engine_.plan_.n(Kind::Drive) == 0) {
+      cfg_.problems(Problem{ProblemCode::NoDrive, Kind::Drive, 0, 0, 0});
+      ok = false;
     }
+    for (Elem j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
     const Elem nA = engine_.plan_.n(Kind::Action);
     const Elem handles = static_cast<Elem>(nA + nodes);  // Actions, Patterns, Competences
     static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
@@ -519,8 +535,6 @@ class Planner {
         const Elem g = elementOf(l, child);
         if (g >= handles)
           problem(g == kNoElement ? ProblemCode::MissingChild : ProblemCode::WrongChildKind, k, i, isDrive ? 2 : 3, child);
-        else if (convert)
-          writeId<Id>(childAt, static_cast<uint16_t>(g));
         if (isDrive) continue;
         uint8_t* const at = parentAt;
         parentAt += sizeof(Id);
@@ -531,15 +545,11 @@ class Planner {
           continue;
         }
         const Elem node = static_cast<Elem>(pg - nA);
-        if (convert)
-          writeId<Id>(at, static_cast<uint16_t>(node));
-        else
-          writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
+        writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
       }
     }
     // Empty competences, then empty patterns.
-    if (!convert)
-      for (Wide<Id> m = engine_.plan_.n(Kind::ActionPattern); m < nodes + engine_.plan_.n(Kind::ActionPattern); ++m) {
+    for (Wide<Id> m = engine_.plan_.n(Kind::ActionPattern); m < nodes + engine_.plan_.n(Kind::ActionPattern); ++m) {
         const Wide<Id> j = static_cast<Wide<Id>>(m < nodes ? m : m - nodes);
         if (!readId<Id, RamMem>(firstSlot(j))) {
           const bool pattern = engine_.plan_.nodeIsPattern(j);
@@ -551,68 +561,113 @@ class Planner {
     return ok;
   }
 
+  // On a plan resolve() passed: each child becomes its handle, each parent
+  // its node number. A pass of its own, with none of the checks: half the
+  // cycles of resolve's loop on AVR, where one loop did both.
+  void convert(const Lookup& lookup) {
+    const Lookup l = lookup;
+    const Elem nA = engine_.plan_.n(Kind::Action);
+    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
+                                                         kindIndex(Kind::ActionPatternElement)};
+    for (uint8_t w = 0; w < 3; ++w) {
+      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      const Id n = engine_.plan_.n(k);
+      if (n == 0) continue;  // its base may be null
+      const uint8_t stride = RecordSize<Id>::at(k);
+      uint8_t* childAt = rec(k, 0) + sizeof(Id);
+      for (Id i = 0; i < n; ++i, childAt += stride)
+        writeId<Id>(childAt, static_cast<uint16_t>(elementOf(l, readId<Id, RamMem>(childAt))));
+      if (k == Kind::Drive) continue;
+      uint8_t* parentAt = parentSlot(k, 0);
+      for (Id i = 0; i < n; ++i, parentAt += sizeof(Id))
+        writeId<Id>(parentAt, static_cast<uint16_t>(elementOf(l, readId<Id, RamMem>(parentAt)) - nA));
+    }
+  }
+
   // Groups CE (APE) records under their parent node, plan order kept, by a
   // counting sort (the firsts hold each node's child count from the check
   // pass), then sorts each run by priority descending (order ascending),
   // stably. Monitor flags move with their records. Linear in the plan, as
-  // Dia-exported plans list children in any order.
-  void group(Kind k) {
+  // Dia-exported plans list children in any order, but for the runs' sort.
+  // The order is found first, in `order` (an ID-wide entry per element: the
+  // element that goes to each place, sorted there with the keys in the
+  // parent slots), and then the records swapped along the cycles of the
+  // order, each once: where they were swapped into their runs and then
+  // sorted there by swaps: 18.3k -> 14.0k cycles on AVR (R5 Plan6).
+  void group(Kind k, uint8_t* order) {
     const Id n = engine_.plan_.n(k);
     const bool ces = k == Kind::CompetenceElement;
     const Wide<Id> from = ces ? engine_.plan_.n(Kind::ActionPattern) : 0;
     const Wide<Id> to = ces ? engine_.plan_.nodes() : engine_.plan_.n(Kind::ActionPattern);
     uint8_t* const slots = parentSlot(k, 0);  // ID-wide, one per element
     auto slot = [&](Id e) { return slots + static_cast<size_t>(e) * sizeof(Id); };
-    // Firsts from the counts; then each element's destination replaces its
-    // parent, and the firsts, advanced past each run, are shifted back.
-    Id at = 0;
+    auto at = [&](Id d) { return order + static_cast<size_t>(d) * sizeof(Id); };
+    // Firsts from the counts; then each element's place in its run, in plan
+    // order, the firsts, advanced past each run, shifted back.
+    Id first = 0;
     for (Wide<Id> j = from; j < to; ++j) {
       const Id count = readId<Id, RamMem>(firstSlot(j));
-      writeId<Id>(firstSlot(j), at);
-      at = static_cast<Id>(at + count);
+      writeId<Id>(firstSlot(j), first);
+      first = static_cast<Id>(first + count);
     }
     for (Id e = 0; e < n; ++e) {
       uint8_t* f = firstSlot(readId<Id, RamMem>(slot(e)));
       const Id d = readId<Id, RamMem>(f);
       writeId<Id>(f, static_cast<Id>(d + 1));
-      writeId<Id>(slot(e), d);
+      writeId<Id>(at(d), e);
     }
     for (Wide<Id> j = to; j-- > from + 1;) writeId<Id>(firstSlot(j), readId<Id, RamMem>(firstSlot(j - 1)));
     if (to > from) writeId<Id>(firstSlot(from), 0);
-    // Follow each cycle of the permutation.
-    const Swapper swap(*this, k);
-    for (Id e = 0; e < n; ++e)
-      for (Id d; (d = readId<Id, RamMem>(slot(e))) != e;) {
-        swap(e, d);
-        swapBytes(slot(e), slot(d), sizeof(Id));
-      }
-    // Within each run: priority (order), stably, by adjacent swaps.
-    const bool descending = ces;
-    auto key = [&](Id e) { return readId<Id, RamMem>(swap.record(e) + 2 * sizeof(Id)); };  // priority or order
+    // Each element's key, priority or order, in its parent slot, which the
+    // linked plan holds other state in.
+    const Mover move(*this, k);
+    const uint8_t* r = move.record(0) + 2 * sizeof(Id);
+    for (Id e = 0; e < n; ++e, r += move.size) writeId<Id>(slot(e), readId<Id, RamMem>(r));
+    auto key = [&](Id d) { return readId<Id, RamMem>(slot(readId<Id, RamMem>(at(d)))); };
+    // Within each run: by key, stably (insertion).
     for (Wide<Id> j = from; j < to; ++j) {
-      const Id first = engine_.plan_.nodeFirst(j), end = engine_.plan_.nodeEnd(j);
-      for (Id i = static_cast<Id>(first + 1); i < end; ++i)
-        for (Id m = i; m > first; --m) {
-          const Id a = key(m), b = key(static_cast<Id>(m - 1));
-          if (descending ? a <= b : a >= b) break;
-          swap(m, static_cast<Id>(m - 1));
+      const Id runFirst = readId<Id, RamMem>(firstSlot(j));
+      const Id end = j + 1 < to ? readId<Id, RamMem>(firstSlot(j + 1)) : n;
+      for (Id i = static_cast<Id>(runFirst + 1); i < end; ++i) {
+        const Id e = readId<Id, RamMem>(at(i)), ke = readId<Id, RamMem>(slot(e));
+        Id m = i;
+        for (; m > runFirst; --m) {
+          const Id kb = key(static_cast<Id>(m - 1));
+          if (ces ? ke <= kb : ke >= kb) break;
+          writeId<Id>(at(m), readId<Id, RamMem>(at(static_cast<Id>(m - 1))));
         }
+        writeId<Id>(at(m), e);
+      }
     }
+    // Each record to its place: along each cycle of the order, place d
+    // takes the record at order[d] by a swap, which leaves the one it held
+    // where the next swap takes it from. Swaps, not a record held aside:
+    // no stack for it.
+    for (Id d = 0; d < n; ++d)
+      for (Id j = d;;) {
+        const Id from = readId<Id, RamMem>(at(j));
+        writeId<Id>(at(j), j);
+        if (from == d) break;
+        move(j, from);
+        j = from;
+      }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
 #endif
   }
+  // Moves records of one kind and their monitor flags: one held aside, the
+  // others copied over; the kind's addresses and sizes are looked up once.
   // Swaps two records of one kind and their monitor flags; the kind's
   // addresses and sizes are looked up once.
-  struct Swapper {
+  struct Mover {
     uint8_t* records;
     uint8_t size;
 #if INSTINCT_MONITOR
     Runtime<Id>* rt;  // null when no element has flags
     typename Runtime<Id>::G flagsBase;
 #endif
-    Swapper(Planner& p, Kind k) : records(p.rec(k, 0)), size(RecordSize<Id>::at(k)) {
+    Mover(Planner& p, Kind k) : records(p.rec(k, 0)), size(RecordSize<Id>::at(k)) {
 #if INSTINCT_MONITOR
       rt = p.engine_.rt_.flaggedElements ? &p.engine_.rt_ : nullptr;
       flagsBase = static_cast<typename Runtime<Id>::G>(p.engine_.rt_.base[kindIndex(k)]);
@@ -622,7 +677,14 @@ class Planner {
     // Inline and apart from the flags: the byte swap alone needs no saved
     // registers, where one body for both cost 60 cycles a swap on AVR.
     __attribute__((always_inline)) void operator()(Id a, Id b) const {
-      swapBytes(record(a), record(b), size);
+      uint8_t* x = record(a);
+      uint8_t* y = record(b);
+      uint8_t n = size;
+      do {
+        const uint8_t t = *x;
+        *x++ = *y;
+        *y++ = t;
+      } while (--n);
 #if INSTINCT_MONITOR
       if (rt) swapFlags(a, b);
 #endif
@@ -637,13 +699,6 @@ class Planner {
     }
 #endif
   };
-  __attribute__((always_inline)) static void swapBytes(uint8_t* a, uint8_t* b, uint8_t n) {
-    do {
-      const uint8_t t = *a;
-      *a++ = *b;
-      *b++ = t;
-    } while (--n);
-  }
 
   // Linked form -> build form.
   void unlink() {
