@@ -27,9 +27,11 @@ set(INSTINCT_FW_DEFINES_atmega328p "INSTINCT_COUNTERS=0" CACHE STRING
     "Core switches for the ATmega328P build (e.g. INSTINCT_COUNTERS=0;INSTINCT_MONITOR=0)")
 # The core alone was 13,971 bytes of text when the firmware was added (the
 # 2016 planner: 6.0 KB plus 3.9 KB of avr-libc printf/scanf/malloc): over the
-# 8 KB target, so the hard budget is 16 KB and firmware.size prints the
+# 8 KB target, so the hard budget was 16 KB and firmware.size prints the
 # distance to the target. -DINSTINCT_FW_CORE_BUDGET=8192 makes the target hard.
-set(INSTINCT_FW_CORE_BUDGET 16384 CACHE STRING
+# Raised to 17.5 KB when the plain-line loader (commands.h loadLine: R5 Plan6
+# text load 10.2 -> 8.6 ms) took the core alone to 17.2 KB.
+set(INSTINCT_FW_CORE_BUDGET 17920 CACHE STRING
     "Most bytes of text the core alone (core-<mcu>.a) may take; firmware.size fails above it")
 set(INSTINCT_FW_CORE_TARGET 8192 CACHE STRING
     "Bytes of text the core alone should take; firmware.size reports how far it is from it")

@@ -383,7 +383,7 @@ class Planner {
   Engine<Id, RamMem>& engine() { return engine_; }
 
   // One plan cycle (SPEC §4). ERROR without running anything when the plan
-  // is not well formed.
+  // is not well formed. A callback must not run a plan cycle (Engine::runPlan).
   Status runPlan() { return ready() ? engine_.runPlan() : ERROR; }
   void processTimers(uint16_t t) {
     if (ready()) engine_.processTimers(t);
