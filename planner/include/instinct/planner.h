@@ -656,8 +656,6 @@ class Planner {
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
 #endif
   }
-  // Moves records of one kind and their monitor flags: one held aside, the
-  // others copied over; the kind's addresses and sizes are looked up once.
   // Swaps two records of one kind and their monitor flags; the kind's
   // addresses and sizes are looked up once.
   struct Mover {
