@@ -72,9 +72,6 @@ inline const char* commandSpec(char group, char letter) {
 namespace detail {
 // The `A` command letter of each kind, in kind order.
 constexpr char kKindLetters[] INSTINCT_FLASH = "APCELD";
-}  // namespace detail
-
-namespace detail {
 // Kind + 1 of each letter from 'A' to 'P', 0 for none: one table read, where
 // a switch took 17 cycles on AVR.
 constexpr uint8_t kKindOfLetter[16] INSTINCT_FLASH = {1, 0, 3, 6, 4, 0, 0, 0, 0, 0, 0, 5, 0, 0, 0, 2};
@@ -461,8 +458,9 @@ __attribute__((noinline)) CommandResult runLine(Planner<Id>& t, const char* line
 // at once; any other line, or one with anything else in it, is left to
 // runLine, which reads it again from its start. Such a line is what runLine
 // would make of it, found with fewer tests: no tab, comment or line end to
-// look for, a sign only in a signed field, and no column to keep, as a line that is refused is read
-// again (AVR, R5 Plan6: a line 846 -> 730 cycles at the median).
+// look for, a sign only in a signed field, and no column to keep, as a line
+// that is refused is read again (AVR, R5 Plan6: a line 846 -> 730 cycles at
+// the median).
 template <class Id>
 __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
   const char* const limit = line + len;

@@ -624,7 +624,7 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
     s.flags = static_cast<uint8_t>(s.flags & rtbits::kDriveKept);  // NOT_RUNNING, unlatched
     rt_.running = 0;
     // The priorities first: they are at hand, and nearly always equal.
-    if (statusOf(r) == SUCCESS && s.runtimePriority != s.priority && rd<Mem>(plan_.drive(d)->rampInterval) != 0) {
+    if (statusOf(r) == SUCCESS && s.runtimePriority != s.priority && (s.flags & rtbits::kDriveRamps)) {
       s.runtimePriority = s.priority;
       rt_.orderDirty = 1;
     }

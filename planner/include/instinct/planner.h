@@ -550,14 +550,14 @@ class Planner {
     }
     // Empty competences, then empty patterns.
     for (Wide<Id> m = engine_.plan_.n(Kind::ActionPattern); m < nodes + engine_.plan_.n(Kind::ActionPattern); ++m) {
-        const Wide<Id> j = static_cast<Wide<Id>>(m < nodes ? m : m - nodes);
-        if (!readId<Id, RamMem>(firstSlot(j))) {
-          const bool pattern = engine_.plan_.nodeIsPattern(j);
-          problem(pattern ? ProblemCode::EmptyPattern : ProblemCode::EmptyCompetence,
-                  pattern ? Kind::ActionPattern : Kind::Competence,
-                  static_cast<Id>(pattern ? j : j - engine_.plan_.n(Kind::ActionPattern)), 0, 0);
-        }
+      const Wide<Id> j = static_cast<Wide<Id>>(m < nodes ? m : m - nodes);
+      if (!readId<Id, RamMem>(firstSlot(j))) {
+        const bool pattern = engine_.plan_.nodeIsPattern(j);
+        problem(pattern ? ProblemCode::EmptyPattern : ProblemCode::EmptyCompetence,
+                pattern ? Kind::ActionPattern : Kind::Competence,
+                static_cast<Id>(pattern ? j : j - engine_.plan_.n(Kind::ActionPattern)), 0, 0);
       }
+    }
     return ok;
   }
 
