@@ -55,7 +55,11 @@ extern "C" __attribute__((used, externally_visible)) const uint8_t fwImageArea[F
 // Reports SPEC §12 problems as `!p` lines (defined with the replies below).
 // The baseline keeps it too, so the core's flash figure does not count it.
 void reportProblem(void*, const instinct::Problem& p);
-instinct::ProblemSink problemSink();
+constexpr instinct::ProblemSink problemSink() {
+  instinct::ProblemSink s;
+  s.onProblem = reportProblem;
+  return s;
+}
 
 #if FW_BASELINE
 // Stand-in for the core: calls each callback through a pointer it cannot
@@ -81,7 +85,10 @@ Stub planner;
 using Planner = instinct::ImagePlanner<Id, instinct::PgmMem>;
 Planner planner{instinct::Env()};
 #else
-instinct::PlannerConfig<Id> plannerConfig() {
+// A constant config, so that the planner is constant-initialized (its
+// constructors are constexpr): no constructor code at boot, as a robot
+// would build it.
+constexpr instinct::PlannerConfig<Id> plannerConfig() {
   instinct::PlannerConfig<Id> c;
   c.reserve = fw::reservePlanMemory;
   c.problems = problemSink();
@@ -196,11 +203,6 @@ void reportProblem(void*, const instinct::Problem& p) {
   replyNumber(p.field);
   replyNumber(p.ref);
   fw::newline();
-}
-instinct::ProblemSink problemSink() {
-  instinct::ProblemSink s;
-  s.onProblem = reportProblem;
-  return s;
 }
 
 void startScenario(bool events) {

@@ -246,7 +246,9 @@ instinct::Status executeAction(void*, uint16_t id, int16_t value, bool check) {
   return fw::board::executeAction(id, value, check);
 }
 
-instinct::PlannerConfig<Id> configFor(Slot& s) {
+// constexpr: the two planners are constant-initialized, with no
+// constructor code at boot.
+constexpr instinct::PlannerConfig<Id> configFor(Slot& s) {
   instinct::PlannerConfig<Id> c;
   c.reserve = reserveIn;
   c.context = &s;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "instinct/image.h"
+#include "instinct/planner.h"
 
 using namespace instinct;
 
@@ -25,6 +26,24 @@ TEST(Layout_Records, HaveNoPaddingIn16BitBuild) {
   EXPECT_EQ(sizeof(APERec<uint16_t>), 6u);
   EXPECT_EQ(sizeof(DriveRec<uint16_t>), 23u);
   EXPECT_EQ(alignof(CERec<uint16_t>), 1u);
+}
+
+// A robot keeps its planner in a global built from a constant config: the
+// constructors are constexpr, so the compiler puts the planner in .data and
+// no constructor code runs at boot (AVR bench firmware: 160 B less flash).
+// Each of these fails to compile when a member loses its constant form.
+template <class P, class C>
+constexpr bool constantInitializable(const C& config) {
+  return (P(config), true);
+}
+TEST(Layout_Planners, AreConstantInitialized) {
+  static_assert(constantInitializable<Planner<uint8_t>>(PlannerConfig<uint8_t>{}), "Planner<uint8_t>");
+  static_assert(constantInitializable<Planner<uint16_t>>(PlannerConfig<uint16_t>{}), "Planner<uint16_t>");
+  static_assert(constantInitializable<ImagePlanner<uint8_t, RamMem>>(Env{}), "ImagePlanner<uint8_t>");
+  static_assert(constantInitializable<ImagePlanner<uint16_t, PgmMem>>(Env{}), "ImagePlanner<uint16_t>");
+  constexpr PlannerConfig<uint8_t> config{};
+  static Planner<uint8_t> planner(config);
+  EXPECT_EQ(planner.bytesUsed(), 0u);
 }
 
 TEST(Layout_Runtime, IsPacked) {

@@ -41,7 +41,7 @@ class Engine {
   static constexpr Id kMax = Traits::kMax;
 
   Engine() = default;
-  explicit Engine(const Env& env) : env_(env) {}
+  constexpr explicit Engine(const Env& env) : env_(env) {}
 
   void attachMonitor(const Monitor* m) { monitor_ = m; }
 

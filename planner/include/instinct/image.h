@@ -132,7 +132,7 @@ class ImagePlanner {
   using View = PlanView<Id, Mem>;
   static constexpr Id kMax = IdTraits<Id>::kMax;
 
-  explicit ImagePlanner(const Env& env) : engine_(env) {}
+  constexpr explicit ImagePlanner(const Env& env) : engine_(env) {}
   ImagePlanner(const ImagePlanner&) = delete;
   ImagePlanner& operator=(const ImagePlanner&) = delete;
 

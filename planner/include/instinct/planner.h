@@ -184,7 +184,7 @@ class Planner {
   using View = PlanView<Id, RamMem>;
   static constexpr Id kMax = Traits::kMax;
 
-  explicit Planner(const PlannerConfig<Id>& config) : cfg_(config), engine_(config.env) {}
+  constexpr explicit Planner(const PlannerConfig<Id>& config) : cfg_(config), engine_(config.env) {}
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
