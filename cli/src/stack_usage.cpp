@@ -152,16 +152,40 @@ std::string shortName(const std::string& name) {
   return out;
 }
 
+// The partitions the last link made, from the ELF's .ltrans.out (one
+// `NAME.ltransK.o` a line), or -1 without it. A link with fewer partitions
+// than an earlier one leaves the earlier's extra .s and .su beside the ELF:
+// only this list tells them apart.
+int linkedUnits(const std::string& elfPath) {
+  std::ifstream in(elfPath + ".ltrans.out");
+  if (!in) return -1;
+  int units = 0;
+  for (std::string line; std::getline(in, line);) {
+    const size_t at = line.rfind(".ltrans");
+    if (at == std::string::npos || line.size() < at + 10 || line.compare(line.size() - 2, 2, ".o") != 0) continue;
+    const int k = std::atoi(line.c_str() + at + 7);
+    if (k + 1 > units) units = k + 1;
+  }
+  return units;
+}
+
 }  // namespace
 
 StackGraph readStackGraph(const std::string& elfPath) {
   StackGraph g;
   int units = 0;
-  for (int k = 0;; ++k) {
+  const int listed = linkedUnits(elfPath);
+  for (int k = 0; listed < 0 || k < listed; ++k) {
     const std::string unit = elfPath + ".ltrans" + std::to_string(k);
     std::vector<StackFunction> fs;
     std::vector<SuLine> su;
-    if (!readAssembly(unit + ".s", fs)) break;
+    if (!readAssembly(unit + ".s", fs)) {
+      if (listed >= 0) {
+        g.error = "no " + unit + ".s, which " + elfPath + ".ltrans.out lists (link with -fstack-usage -save-temps)";
+        return g;
+      }
+      break;
+    }
     if (!readSu(unit + ".ltrans.su", su)) {
       g.error = "no " + unit + ".ltrans.su (link with -fstack-usage -save-temps)";
       return g;

@@ -63,6 +63,26 @@ TEST(StackUsage, LibgccRoutinesAreCountedFromTheirCode) {
   EXPECT_EQ(b.bytes, 10u + 3 * 2u + 2u);
 }
 
+// A link into fewer partitions than an earlier one leaves the earlier's
+// extra units beside the ELF; the last link's .ltrans.out says which count.
+TEST(StackUsage, OnlyThePartitionsTheLastLinkListedAreRead) {
+  const Unit stale = {fn("_Z3topv", "\tcall _Z3topv\n"), "a.cpp:1:6:top\t99\tstatic\n"};
+  const std::string elf = writeElf("stale", {kUnit, stale});
+  {
+    std::ofstream(elf + ".ltrans.out") << "stale.elf.ltrans0.o\n";
+    const StackGraph g = readStackGraph(elf);
+    ASSERT_TRUE(g.error.empty()) << g.error;
+    EXPECT_EQ(g.functions.at("_Z3topv").bytes, 20u);  // the stale unit's top (99 B, recursive) would replace it
+    EXPECT_EQ(worstStack(g, "top", 3).bytes, 32u);
+  }
+  // Without the list every unit found is read: the stale one too.
+  fs::remove(elf + ".ltrans.out");
+  EXPECT_EQ(readStackGraph(elf).functions.at("_Z3topv").bytes, 99u);
+  // A listed unit that is missing is an error, not a smaller graph.
+  std::ofstream(elf + ".ltrans.out") << "stale.elf.ltrans0.o\nstale.elf.ltrans1.o\nstale.elf.ltrans2.o\n";
+  EXPECT_NE(readStackGraph(elf).error.find("ltrans2.s, which"), std::string::npos);
+}
+
 TEST(StackUsage, WhatCannotBeBoundedIsAnErrorNotAGuess) {
   // An unknown routine, recursion, a dynamic frame, a .su line of no function.
   EXPECT_NE(worstStack(readStackGraph(writeElf("ext", {{fn("_Z3topv", "\tcall __mystery\n"), "a.cpp:1:6:top\t4\tstatic\n"}})),
