@@ -35,6 +35,13 @@ set(INSTINCT_FW_CORE_BUDGET 17920 CACHE STRING
     "Most bytes of text the core alone (core-<mcu>.a) may take; firmware.size fails above it")
 set(INSTINCT_FW_CORE_TARGET 8192 CACHE STRING
     "Bytes of text the core alone should take; firmware.size reports how far it is from it")
+# The robot firmware (avr/robot.cpp: the core, the loader, the link) grows
+# with the loader too, where no bench figure sees it: firmware.size fails when
+# one of its ELFs takes more flash (text + data) than this, 2% over what it
+# took when set (23,408 / 26,730 B on the 2560, 23,254 / 26,580 on the 328P).
+set(INSTINCT_FW_ROBOT_FLASH_BUDGET
+    "robot-id8-atmega2560=23876|robot-id16-atmega2560=27264|robot-id8-atmega328p=23719|robot-id16-atmega328p=27111"
+    CACHE STRING "Most bytes of flash (text + data) each robot firmware ELF may take, NAME=BYTES|...; firmware.size fails above")
 
 # --- 1. the AVR build -------------------------------------------------------
 set(fw_avr_dir ${CMAKE_CURRENT_BINARY_DIR}/avr)
@@ -67,6 +74,9 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
   list(APPEND fw_core_files ${fw_avr_dir}/core-${mcu}.a)
   list(APPEND fw_files ${fw_avr_dir}/core-${mcu}.a ${fw_avr_dir}/core-image-${mcu}.a)
   foreach(ids 8 16)
+    list(APPEND fw_files ${fw_avr_dir}/robot-id${ids}-${mcu}.elf)
+  endforeach()
+  foreach(ids 8 16)
     foreach(engine ram image)
       list(APPEND fw_files ${fw_avr_dir}/bench-${engine}-id${ids}-${mcu}.elf
                            ${fw_avr_dir}/base-${engine}-id${ids}-${mcu}.elf)
@@ -86,6 +96,7 @@ add_test(NAME firmware.size
          COMMAND ${CMAKE_COMMAND} -DAVR_SIZE=${INSTINCT_AVR_SIZE} -DFILES=${fw_files_arg}
                  -DCORE_FILES=${fw_core_files_arg} -DBUDGET=${INSTINCT_FW_CORE_BUDGET}
                  -DTARGET=${INSTINCT_FW_CORE_TARGET}
+                 "-DROBOT_BUDGET=${INSTINCT_FW_ROBOT_FLASH_BUDGET}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_size.cmake)
 
 if(NOT TARGET instinct_avr_harness OR NOT TARGET bench_check)

@@ -3,7 +3,10 @@
 # more than BUDGET bytes of text (code + constants in flash); reports how far
 # each is from TARGET, and the flash each bench ELF takes beyond its baseline
 # (the same firmware without the core): what the core costs once linked.
-#   cmake -DAVR_SIZE=avr-size -DFILES=a|b|... -DCORE_FILES=a|b -DBUDGET=n -DTARGET=n -P check_size.cmake
+# Fails too when a robot firmware ELF takes more flash (text + data) than
+# its ROBOT_BUDGET entry (NAME=BYTES|..., NAME without .elf).
+#   cmake -DAVR_SIZE=avr-size -DFILES=a|b|... -DCORE_FILES=a|b -DBUDGET=n -DTARGET=n
+#         -DROBOT_BUDGET=name=n|... -P check_size.cmake
 string(REPLACE "|" ";" files "${FILES}")
 string(REPLACE "|" ";" core_files "${CORE_FILES}")
 
@@ -74,3 +77,33 @@ foreach(f IN LISTS files)
   math(EXPR core "${with} - ${without}")
   message("core as linked in ${name}: ${core} bytes of flash (${with} - baseline ${without})")
 endforeach()
+
+# The robot firmware's flash against its budget.
+string(REPLACE "|" ";" robot_budget "${ROBOT_BUDGET}")
+set(over)
+foreach(entry IN LISTS robot_budget)
+  if(NOT entry MATCHES "^([^=]+)=([0-9]+)$")
+    message(FATAL_ERROR "firmware.size: ROBOT_BUDGET entry \"${entry}\" is not NAME=BYTES")
+  endif()
+  set(name ${CMAKE_MATCH_1})
+  set(limit ${CMAKE_MATCH_2})
+  set(elf)
+  foreach(f IN LISTS files)
+    get_filename_component(n ${f} NAME_WE)
+    if(n STREQUAL name)
+      set(elf ${f})
+    endif()
+  endforeach()
+  if(NOT elf)
+    continue()  # a part this build does not make
+  endif()
+  flash_of(${elf} bytes)
+  message("robot firmware ${name}.elf: ${bytes} bytes of flash (budget ${limit})")
+  if(bytes GREATER limit)
+    list(APPEND over "${name}.elf: ${bytes} > ${limit}")
+  endif()
+endforeach()
+if(over)
+  list(JOIN over "\n  " m)
+  message(FATAL_ERROR "firmware.size: a robot firmware is over its flash budget (INSTINCT_FW_ROBOT_FLASH_BUDGET):\n  ${m}")
+endif()
