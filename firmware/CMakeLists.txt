@@ -67,6 +67,11 @@ ExternalProject_Add(firmware_avr
   BUILD_ALWAYS ON
   USES_TERMINAL_BUILD ON)
 
+# The AVR property (proptests/avr_differential_test.cpp) runs these ELFs.
+if(TARGET proptests_avr)
+  add_dependencies(proptests_avr firmware_avr)
+endif()
+
 # What the AVR build makes, for the tests.
 set(fw_files)
 set(fw_core_files)
@@ -208,6 +213,15 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
     string(REGEX REPLACE "\\.inst$" ".scenario" scn ${plan})
     fw_bench(${tname}_${mcu}_core_events ${plan} 8 core ${mcu} EVENTS ${scn})
     fw_bench(${tname}_${mcu}_image ${plan} 8 image ${mcu} ${scn})
+  endforeach()
+endforeach()
+
+# The largest CE priority of 16-bit IDs in an OR competence (a wrap of the
+# 16-bit unsigned int on AVR that the host cannot show), both stores.
+foreach(mcu IN LISTS INSTINCT_FW_MCUS)
+  foreach(engine core image)
+    fw_bench(or_priority_max_${mcu}_${engine}_id16 ${CMAKE_CURRENT_SOURCE_DIR}/plans/or-priority-max.inst 16
+             ${engine} ${mcu} EVENTS ${fw_scn}/or-priority-max.scn)
   endforeach()
 endforeach()
 

@@ -53,6 +53,20 @@ add_dependencies(proptests instinct)
 instinct_warnings(proptests)
 gtest_discover_tests(proptests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS proptests TIMEOUT 900)
 
+# The AVR property (avr_differential_test.cpp): the bench firmware in simavr
+# against the host core on generated plans. Needs the simavr harness; the
+# firmware is built by firmware/ (ExternalProject), after this directory, so
+# the dependency is added there, and the test skips when the ELFs are absent.
+if(TARGET instinct_avr_harness)
+  add_executable(proptests_avr avr_differential_test.cpp)
+  target_link_libraries(proptests_avr PRIVATE instinct_propsupport instinct_avr_harness GTest::gtest_main)
+  target_compile_definitions(proptests_avr PRIVATE INSTINCT_FIRMWARE_DIR="${CMAKE_BINARY_DIR}/firmware/avr")
+  instinct_warnings(proptests_avr)
+  gtest_discover_tests(proptests_avr DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "proptests;firmware" TIMEOUT 900)
+else()
+  message(STATUS "proptests: no simavr harness: the AVR property is not built")
+endif()
+
 # The mutation check (mutation/, label `mutation`, not in the default run).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mutation/CMakeLists.txt)
   add_subdirectory(mutation)

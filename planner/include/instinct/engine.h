@@ -909,7 +909,9 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
   const Id p = cePriority(ce);
   if (statusOf(r) == SUCCESS) {
     setCEState(ce, CEState::Succeeded);
-    const Id next = findNextCE(first, end, orMode ? p + 1u : p, true, false);
+    // Widened before the + 1: with 16-bit IDs on AVR an unsigned int is 16
+    // bits, and a priority of 65535 + 1 would wrap to 0 there.
+    const Id next = findNextCE(first, end, orMode ? static_cast<Wide<Id>>(static_cast<Wide<Id>>(p) + 1u) : p, true, false);
     if (next != end) {
       current = static_cast<Id>(next + 1);
       r = withStatus(r, IN_PROGRESS);
