@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
 #include <unistd.h>
 
+#include "instinct/commands.h"
 #include "instinct/host/check.h"
 #include "instinct/host/link.h"
 #include "instinct/host/plan_file.h"
@@ -483,4 +485,111 @@ TEST(RobotLink, TheCommandLineToolPlaysAScenarioAsInstinctRunDoes) {
   drawnRun.replace(drawnRun.find(source), source.size(), "coverage of " + fs::path(log).filename().string());
   EXPECT_EQ(output(exe + " draw " + plan + " --log " + log), drawnRun);
   fs::remove(log);
+}
+
+namespace {
+
+// The reply a planner on the host gives to a line, as the robot words it:
+// its output, or "refused REFUSAL FIELD COLUMN".
+struct HostLoader {
+  alignas(2) uint8_t memory[4096];
+  Planner<uint8_t> planner{config()};
+  std::string lines;
+  PlannerConfig<uint8_t> config() {
+    PlannerConfig<uint8_t> c;
+    c.buffer = memory;
+    c.bufferSize = sizeof memory;
+    return c;
+  }
+  std::string reply(const std::string& line) {
+    Output out;
+    out.context = this;
+    out.line = [](void* self, const char* text, uint8_t n) { static_cast<HostLoader*>(self)->lines.append(text, n); };
+    lines.clear();
+    const CommandResult r = runCommand(planner, line.data(), line.size(), &out);
+    if (r.ok()) return lines;
+    return "refused " + std::to_string(static_cast<int>(r.refusal)) + " " + std::to_string(+r.field) + " " +
+           std::to_string(r.column);
+  }
+};
+
+}  // namespace
+
+// The robot loads its plan lines with hand-written AVR for 8-bit IDs
+// (commands.h, PlainLineAsm), the host with the C++ it was written from.
+// On plain lines and lines around the edges of what it takes (prefixes,
+// blanks, ends, signs, values at their limits, field counts, room, IDs in
+// use) both must refuse alike, with the same refusal, field and column, and
+// read every element back alike.
+TEST(RobotLink, PlanLinesLoadOnTheRobotAsOnTheHost) {
+  Robot r;
+  ASSERT_NO_FATAL_FAILURE(boot(r));
+  ok(r, "!upload");
+  HostLoader host;
+  auto robotReply = [&](const std::string& line) {
+    const host::LinkReply rep = r.link->command(line);
+    EXPECT_FALSE(rep.timedOut) << line;
+    if (rep.ok) return rep.text;
+    int refusal = 0, field = 0, column = 0;
+    if (std::sscanf(rep.text.c_str(), "refused %d %d %d", &refusal, &field, &column) != 3) return rep.text;
+    return "refused " + std::to_string(refusal) + " " + std::to_string(field) + " " + std::to_string(column);
+  };
+  const char* kPrefix[] = {"A ", "PLAN A ", " A ", "A  ", "PLAN  A ", "A\t", "PLANA ", "PLAN "};
+  const char* kSep[] = {" ", "  ", "\t"};
+  const char* kEnd[] = {"", " ", "  ", "//c", " // c", "\t", "x", "?", "-"};
+  const char* kValue[] = {"0",     "1",     "2",     "9",     "10",     "24",     "25",    "99",   "249",  "250",
+                          "254",   "255",   "256",   "259",   "260",    "999",    "6399",  "6400", "6553", "6554",
+                          "32767", "32768", "63999", "64000", "65535",  "65536",  "99999", "-1",   "-0",   "-255",
+                          "-256",  "-32768", "-32769", "x",   "3x",     "007",    "-",     "--1"};
+  const std::string kLetters = "APCELD";
+  const char* setup[] = {"R I 9 9 9 9 9 9", "A A 5 7 -3", "A P 6", "A C 7 0"};
+  uint32_t seed = 4242;
+  auto next = [&](uint32_t n) {
+    seed = seed * 1103515245u + 12345u;
+    return (seed >> 8) % n;
+  };
+  int added = 0;
+  for (int i = 0; i < 1500; ++i) {
+    if (i % 60 == 0)
+      for (const char* l : setup) {
+        ASSERT_EQ(robotReply(l), "");
+        ASSERT_EQ(host.reply(l), "");
+      }
+    const char letter = kLetters[next(6)];
+    Kind kind = Kind::Action;
+    ASSERT_TRUE(kindOfLetter(letter, kind));
+    const uint8_t fields = static_cast<uint8_t>(std::strlen(fieldSpec(kind)));
+    const uint8_t n = static_cast<uint8_t>(next(4) ? fields : next(2) ? fields + 1 : fields - 1);
+    std::string line = kPrefix[next(4) ? next(2) : next(8)];
+    line += letter;
+    line += next(8) ? " " : kSep[next(3)];
+    for (uint8_t f = 0; f < n; ++f) {
+      if (f) line += next(8) ? " " : kSep[next(3)];
+      if (f == 0 && next(4))
+        line += std::to_string(10 + i % 200);
+      else if (next(3))
+        line += std::to_string(next(4) ? next(10) : next(300));
+      else
+        line += kValue[next(sizeof kValue / sizeof kValue[0])];
+    }
+    line += next(3) ? std::string() : kEnd[next(sizeof kEnd / sizeof kEnd[0])];
+    SCOPED_TRACE("line " + std::to_string(i) + " '" + line + "'");
+    const std::string want = host.reply(line);
+    ASSERT_EQ(robotReply(line), want);
+    if (want.empty()) ++added;
+    std::vector<std::string> w;
+    for (size_t a = 0, b; a < line.size(); a = b) {
+      a = line.find_first_not_of(" \t", a);
+      if (a == std::string::npos) break;
+      b = std::min(line.find_first_of(" \t", a), line.size());
+      w.push_back(line.substr(a, b - a));
+    }
+    const size_t at = w.size() > 1 && w[0] == "PLAN" ? 3 : 2;
+    if (w.size() > at && w[at].size() < 4 && std::all_of(w[at].begin(), w[at].end(), ::isdigit)) {
+      ASSERT_EQ(robotReply("D N " + w[at]), host.reply("D N " + w[at]));
+    }
+  }
+  EXPECT_EQ(robotReply("S C"), host.reply("S C"));
+  EXPECT_GT(added, 300);
+  std::printf("%d of 1500 lines added, the rest refused, alike on the robot and the host\n", added);
 }

@@ -133,8 +133,14 @@ Id peelPlan(const PlanView<Id, Mem>& v, Runtime<Id>& rt, const ProblemSink& repo
     const Kind k = v.childKindOfNode(j);
     Id deepest = 0;
     bool marked = false;
-    for (Id e = v.nodeFirst(j), end = v.nodeEnd(j); e < end; ++e) {
-      const Id h = v.childOf(k, e);
+    Id e = v.nodeFirst(j);
+    const Id end = v.nodeEnd(j);
+    if (e >= end) return mark ? 0 : 1;  // no children: no record to point at (a base may be null)
+    // The children's records stepped through by one pointer: childOf's
+    // multiply and call per child took 2/3 of the peel on AVR.
+    const uint8_t stride = RecordSize<Id>::at(k);
+    for (const uint8_t* c = v.record(k, e) + sizeof(Id); e < end; ++e, c += stride) {
+      const Id h = readId<Id, Mem>(c);
       if (h < nA) continue;
       Id& l = level[h - nA];
       if (mark) {

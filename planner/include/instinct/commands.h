@@ -462,7 +462,7 @@ __attribute__((noinline)) CommandResult runLine(Planner<Id>& t, const char* line
 // that is refused is read again (AVR, R5 Plan6: a line 846 -> 730 cycles at
 // the median).
 template <class Id>
-__attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
+__attribute__((always_inline)) inline bool plainLineAdded(Planner<Id>& t, const char* line, size_t len) {
   const char* const limit = line + len;
   const char* p = line;
   uint8_t k = 0;
@@ -532,10 +532,399 @@ __attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* lin
           if (fieldWidth<Id>(type) == 2) *w++ = top;
         }
       }
-      if (t.addAt(kind, slot, parent) == Refusal::None) return CommandResult();
+      return t.addAt(kind, slot, parent) == Refusal::None;
     }
   }
 other:
+  return false;
+}
+
+#if defined(__AVR__) && INSTINCT_AVR_ASM && !INSTINCT_ID_DIRECTORY
+// loadLine with 8-bit IDs in hand-written AVR (R5 Plan6: a line ~700 -> ~330
+// cycles), the C++ above being the reference: the same plain lines, each
+// added as addAt adds it, and every other line, or one this takes less than
+// the C++ does (a line of 256 characters or more, a NUL, a linked plan), left
+// to runLine. Its fields are read by class bytes made at compile time from
+// the field specs (kFields*), where the C++ tests type letters.
+struct PlainLineAsm {
+  // A field's class: what its value may be and how it is written (8-bit IDs).
+  static constexpr uint8_t kField = 0x80;    // any field (0 ends the kind's list)
+  static constexpr uint8_t kWide = 0x01;     // two bytes (u, s)
+  static constexpr uint8_t kSigned = 0x02;   // takes a sign; at most 32767 without (s)
+  static constexpr uint8_t kSpecial = 0x40;  // one of the three below
+  static constexpr uint8_t kParent = 0x04;   // kept for the parent slot, not written (p)
+  static constexpr uint8_t kOwnId = 0x08;    // not 0, and the ID checked for duplicates (i)
+  static constexpr uint8_t kFlag = 0x10;     // 0 or 1 (b)
+  static constexpr uint8_t classOf(char t) {
+    return t == 'i'   ? kField | kSpecial | kOwnId
+           : t == 'p' ? kField | kSpecial | kParent
+           : t == 'b' ? kField | kSpecial | kFlag
+           : t == 'u' ? kField | kWide
+           : t == 's' ? kField | kWide | kSigned
+                      : kField;  // c, n, r: a byte, 0..255
+  }
+  // The table: 16 bytes by kind letter - 'A', the offset of the kind's entry
+  // (0: no kind); 8 bytes 1 << i; then each kind's entry: its index, its
+  // record size and its field classes, 0 at the end.
+  static constexpr uint8_t kBits = 16, kEntries = 24;
+  struct Table {
+    uint8_t b[kEntries + 3 * kKinds + sizeof kFieldsA + sizeof kFieldsP + sizeof kFieldsC + sizeof kFieldsE +
+              sizeof kFieldsL + sizeof kFieldsD - kKinds];
+  };
+  static constexpr Table table() {
+    Table t{};
+    const char* const specs[kKinds] = {kFieldsA, kFieldsP, kFieldsC, kFieldsE, kFieldsL, kFieldsD};
+    for (uint8_t i = 0; i < 8; ++i) t.b[kBits + i] = static_cast<uint8_t>(1u << i);
+    uint8_t at = kEntries;
+    for (uint8_t k = 0; k < kKinds; ++k) {
+      t.b[kKindLetters[k] - 'A'] = at;
+      t.b[at++] = k;
+      t.b[at++] = RecordSize<uint8_t>::of(static_cast<Kind>(k));
+      for (const char* f = specs[k]; *f; ++f) t.b[at++] = classOf(*f);
+      t.b[at++] = 0;
+    }
+    return t;
+  }
+  static_assert(kindIndex(Kind::CompetenceElement) == 3 && kindIndex(Kind::ActionPatternElement) == 4,
+                "the parent slots below");
+
+  // Whether the line was added; false leaves the plan as it was (bytes in
+  // the kind's free record aside, which nothing reads).
+  __attribute__((always_inline)) static bool add(Planner<uint8_t>& t, const char* line, size_t len) {
+    static constexpr Table kTable INSTINCT_FLASH = table();
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Winvalid-offsetof"
+    using P = Planner<uint8_t>;
+    uint8_t ok, id;
+    // Registers: X the text, Y the record, Z the table, r18 the characters
+    // left, r19 the field's class, r20 the character, r22:r21 the value,
+    // r23 10, r24 the kind, r25 the parent. 9x: not added.
+    __asm__ volatile(
+        "clt\n\t"  // T: the value has a sign
+        "ldi %[ok], 0\n\t"
+        "rjmp 2f\n"
+        "91:\n\t"  // the branches' way out
+        "rjmp 90f\n"
+        "2:\n\t"
+        "tst %B[len]\n\t"
+        "brne 91b\n\t"
+        "mov r18, %A[len]\n\t"
+        "cpi r18, 4\n\t"
+        "brlo 91b\n\t"
+        "movw r26, %[line]\n\t"
+        // `PLAN ` and `A x `.
+        "ld r20, X\n\t"
+        "cpi r20, 'P'\n\t"
+        "brne 1f\n\t"
+        "cpi r18, 9\n\t"
+        "brlo 91b\n\t"
+        "adiw r26, 1\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, 'L'\n\t"
+        "brne 91b\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, 'A'\n\t"
+        "brne 91b\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, 'N'\n\t"
+        "brne 91b\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, ' '\n\t"
+        "brne 91b\n\t"
+        "subi r18, 5\n"
+        "1:\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, 'A'\n\t"
+        "brne 91b\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, ' '\n\t"
+        "brne 91b\n\t"
+        "ld r24, X+\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, ' '\n\t"
+        "brne 91b\n\t"
+        "subi r18, 4\n\t"
+        "subi r24, 'A'\n\t"
+        "cpi r24, 16\n\t"
+        "brsh 91b\n\t"
+        "ldi r30, lo8(%[tab])\n\t"
+        "ldi r31, hi8(%[tab])\n\t"
+        "add r30, r24\n\t"
+        "adc r31, r1\n\t"
+        "lpm r0, Z\n\t"
+        "tst r0\n\t"
+        "breq 91b\n\t"
+        "ldi r30, lo8(%[tab])\n\t"
+        "ldi r31, hi8(%[tab])\n\t"
+        "add r30, r0\n\t"
+        "adc r31, r1\n\t"
+        "lpm r24, Z+\n\t"
+        "lpm r23, Z+\n\t"
+        // Room (count < capacity), and Y = base + count * size.
+        "movw r28, %[t]\n\t"
+        "add r28, r24\n\t"
+        "adc r29, r1\n\t"
+        "subi r28, lo8(-(%[oCount]))\n\t"
+        "sbci r29, hi8(-(%[oCount]))\n\t"
+        "ld r22, Y\n\t"
+        "subi r28, lo8(-(%[oCap] - %[oCount]))\n\t"
+        "sbci r29, hi8(-(%[oCap] - %[oCount]))\n\t"
+        "ld r0, Y\n\t"
+        "cp r22, r0\n\t"
+        "brsh 91b\n\t"
+        "movw r28, %[t]\n\t"
+        "add r28, r24\n\t"
+        "adc r29, r1\n\t"
+        "add r28, r24\n\t"
+        "adc r29, r1\n\t"
+        "subi r28, lo8(-(%[oBase]))\n\t"
+        "sbci r29, hi8(-(%[oBase]))\n\t"
+        "ld r0, Y+\n\t"
+        "ld r29, Y\n\t"
+        "mov r28, r0\n\t"
+        "mul r22, r23\n\t"
+        "add r28, r0\n\t"
+        "adc r29, r1\n\t"
+        "clr r1\n\t"
+        "ldi r23, 10\n"
+        // The next field: blanks, then a number.
+        "10:\n\t"
+        "lpm r19, Z+\n"
+        "11:\n\t"
+        "subi r18, 1\n\t"
+        "brcs 94f\n\t"
+        "ld r20, X+\n\t"
+        "cpi r20, ' '\n\t"
+        "breq 11b\n\t"
+        "tst r19\n\t"
+        "breq 92f\n\t"  // more than the fields
+        "subi r20, '0'\n\t"
+        "cpi r20, 10\n\t"
+        "brsh 95f\n\t"
+        "mov r21, r20\n"
+        // Digits while the value is below 250: v * 10 + d in a byte.
+        "12:\n\t"
+        "subi r18, 1\n\t"
+        "brcs 14f\n\t"
+        "ld r20, X+\n\t"
+        "subi r20, '0'\n\t"
+        "cpi r20, 10\n\t"
+        "brsh 13f\n\t"
+        "cpi r21, 25\n\t"
+        "brsh 15f\n\t"
+        "mul r21, r23\n\t"  // below 250: r1 stays 0
+        "mov r21, r0\n\t"
+        "add r21, r20\n\t"
+        "rjmp 12b\n"
+        "13:\n\t"
+        "cpi r20, 0xF0\n\t"  // ' ' - '0': the one blank after a field
+        "breq 16f\n"
+        "92:\n\t"
+        "rjmp 90f\n"
+        "94:\n\t"
+        "rjmp 30f\n"
+        "95:\n\t"
+        "rjmp 20f\n"
+        "14:\n\t"
+        "ldi r18, 0\n"
+        // A value below 256 in r21.
+        "16:\n\t"
+        "brts 17f\n\t"
+        "sbrc r19, 6\n\t"  // kSpecial
+        "rjmp 40f\n\t"
+        "st Y+, r21\n\t"
+        "sbrc r19, 0\n\t"  // kWide
+        "st Y+, r1\n\t"
+        "rjmp 10b\n"
+        "17:\n\t"  // -v: a signed field's two bytes
+        "clt\n\t"
+        "neg r21\n\t"
+        "sbc r22, r22\n\t"
+        "st Y+, r21\n\t"
+        "st Y+, r22\n\t"
+        "rjmp 10b\n"
+        "40:\n\t"
+        "sbrc r19, 2\n\t"  // kParent
+        "rjmp 41f\n\t"
+        "sbrc r19, 4\n\t"  // kFlag
+        "rjmp 42f\n\t"
+        "tst r21\n\t"  // kOwnId: not 0
+        "breq 93f\n\t"
+        "mov %[id], r21\n\t"
+        "st Y+, r21\n\t"
+        "rjmp 10b\n"
+        "41:\n\t"
+        "mov r25, r21\n\t"
+        "rjmp 10b\n"
+        "42:\n\t"
+        "cpi r21, 2\n\t"
+        "brsh 93f\n\t"
+        "st Y+, r21\n\t"
+        "rjmp 10b\n"
+        "93:\n\t"
+        "rjmp 90f\n"
+        // Digits from 250 on: v * 10 + d in r22:r21, while v < 6400 (no
+        // overflow, as the C++ stops).
+        "15:\n\t"
+        "clr r22\n"
+        "18:\n\t"
+        "mul r22, r23\n\t"  // v < 6400: the high byte's product fits a byte
+        "mov r22, r0\n\t"
+        "mul r21, r23\n\t"
+        "mov r21, r0\n\t"
+        "add r22, r1\n\t"
+        "clr r1\n\t"
+        "add r21, r20\n\t"
+        "adc r22, r1\n\t"
+        "subi r18, 1\n\t"
+        "brcs 19f\n\t"
+        "ld r20, X+\n\t"
+        "subi r20, '0'\n\t"
+        "cpi r20, 10\n\t"
+        "brsh 21f\n\t"
+        "cpi r22, 25\n\t"
+        "brlo 18b\n\t"
+        "rjmp 90f\n"
+        "21:\n\t"
+        "cpi r20, 0xF0\n\t"
+        "breq 22f\n\t"
+        "rjmp 90f\n"
+        "19:\n\t"
+        "ldi r18, 0\n"
+        "22:\n\t"
+        "tst r22\n\t"
+        "breq 16b\n\t"
+        "brts 23f\n\t"
+        "sbrs r19, 0\n\t"  // a byte: too large
+        "rjmp 90f\n\t"
+        "sbrs r19, 1\n\t"
+        "rjmp 24f\n\t"
+        "cpi r22, 0x80\n\t"  // signed: at most 32767
+        "brsh 96f\n"
+        "24:\n\t"
+        "st Y+, r21\n\t"
+        "st Y+, r22\n\t"
+        "rjmp 10b\n"
+        "23:\n\t"  // -v, v at most 32768
+        "clt\n\t"
+        "ldi r20, 0x80\n\t"
+        "cp r1, r21\n\t"
+        "cpc r20, r22\n\t"
+        "brlo 96f\n\t"
+        "com r22\n\t"
+        "neg r21\n\t"
+        "sbci r22, 0xFF\n\t"
+        "rjmp 24b\n"
+        "96:\n\t"
+        "rjmp 90f\n"
+        // Not a digit: a sign, in a signed field only, then a digit.
+        "20:\n\t"
+        "cpi r20, 0xFD\n\t"  // '-' - '0'
+        "brne 96b\n\t"
+        "sbrs r19, 1\n\t"
+        "rjmp 90f\n\t"
+        "set\n\t"
+        "subi r18, 1\n\t"
+        "brcs 96b\n\t"
+        "ld r20, X+\n\t"
+        "subi r20, '0'\n\t"
+        "cpi r20, 10\n\t"
+        "brsh 96b\n\t"
+        "mov r21, r20\n\t"
+        "rjmp 12b\n"
+        // The end of the text: every field read? Then add it as addAt does.
+        "30:\n\t"
+        "tst r19\n\t"
+        "brne 90f\n\t"
+        "movw r30, %[t]\n\t"
+        "subi r30, lo8(-(%[oLinked]))\n\t"
+        "sbci r31, hi8(-(%[oLinked]))\n\t"
+        "ld r0, Z\n\t"
+        "tst r0\n\t"
+        "brne 90f\n\t"  // linked: addAt unlinks first
+        "mov r20, %[id]\n\t"
+        "andi r20, 7\n\t"
+        "ldi r30, lo8(%[tab] + %[kBits])\n\t"
+        "ldi r31, hi8(%[tab] + %[kBits])\n\t"
+        "add r30, r20\n\t"
+        "adc r31, r1\n\t"
+        "lpm r21, Z\n\t"
+        "mov r20, %[id]\n\t"
+        "lsr r20\n\t"
+        "lsr r20\n\t"
+        "lsr r20\n\t"
+        "movw r30, %[t]\n\t"
+        "add r30, r20\n\t"
+        "adc r31, r1\n\t"
+        "subi r30, lo8(-(%[oBits]))\n\t"
+        "sbci r31, hi8(-(%[oBits]))\n\t"
+        "ld r20, Z\n\t"
+        "mov r0, r20\n\t"
+        "and r0, r21\n\t"
+        "brne 90f\n\t"  // the ID is taken
+        "or r20, r21\n\t"
+        "st Z, r20\n\t"
+        "movw r30, %[t]\n\t"
+        "add r30, r24\n\t"
+        "adc r31, r1\n\t"
+        "subi r30, lo8(-(%[oCount]))\n\t"
+        "sbci r31, hi8(-(%[oCount]))\n\t"
+        "ld r22, Z\n\t"
+        "mov r20, r22\n\t"
+        "inc r20\n\t"
+        "st Z, r20\n\t"
+        // A CE's or APE's parent ID to its slot: scratch + index, a CE's
+        // after the APEs' (parentSlot).
+        "clr r21\n\t"
+        "cpi r24, 4\n\t"
+        "breq 35f\n\t"
+        "cpi r24, 3\n\t"
+        "brne 36f\n\t"
+        "movw r30, %[t]\n\t"
+        "subi r30, lo8(-(%[oCap] + 4))\n\t"
+        "sbci r31, hi8(-(%[oCap] + 4))\n\t"
+        "ld r21, Z\n"
+        "35:\n\t"
+        "movw r30, %[t]\n\t"
+        "subi r30, lo8(-(%[oScratch]))\n\t"
+        "sbci r31, hi8(-(%[oScratch]))\n\t"
+        "ld r20, Z+\n\t"
+        "ld r31, Z\n\t"
+        "mov r30, r20\n\t"
+        "add r30, r22\n\t"
+        "adc r31, r1\n\t"
+        "add r30, r21\n\t"
+        "adc r31, r1\n\t"
+        "st Z, r25\n"
+        "36:\n\t"
+        "movw r30, %[t]\n\t"
+        "subi r30, lo8(-(%[oChanged]))\n\t"
+        "sbci r31, hi8(-(%[oChanged]))\n\t"
+        "ldi r20, 1\n\t"
+        "st Z, r20\n\t"
+        "ldi %[ok], 1\n"
+        "90:\n\t"
+        : [ok] "=&d"(ok), [id] "=&r"(id)
+        : [t] "r"(&t), [line] "r"(line), [len] "r"(len), [tab] "i"(&kTable), [kBits] "i"(kBits),
+          [oLinked] "i"(__builtin_offsetof(P, linked_)), [oChanged] "i"(__builtin_offsetof(P, changed_)),
+          [oCount] "i"(__builtin_offsetof(P, engine_.plan_.count)), [oCap] "i"(__builtin_offsetof(P, cap_)),
+          [oBase] "i"(__builtin_offsetof(P, engine_.plan_.base)), [oBits] "i"(__builtin_offsetof(P, ids_.bits)),
+          [oScratch] "i"(__builtin_offsetof(P, scratch_))
+        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r28", "r29", "r30",
+          "r31", "memory");
+#pragma GCC diagnostic pop
+    return ok;
+  }
+};
+
+__attribute__((always_inline)) inline bool plainLineAdded(Planner<uint8_t>& t, const char* line, size_t len) {
+  return PlainLineAsm::add(t, line, len);
+}
+#endif
+
+template <class Id>
+__attribute__((noinline)) CommandResult loadLine(Planner<Id>& t, const char* line, size_t len, const Output* out) {
+  if (plainLineAdded(t, line, len)) return CommandResult();
   return runLine(t, line, len, out);
 }
 

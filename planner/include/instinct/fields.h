@@ -13,15 +13,21 @@ namespace instinct {
 //  u unsigned 16-bit        s signed 16-bit
 constexpr uint8_t kMaxFields = 12;
 
+namespace detail {
+// Each kind's field types, in kind order; constant expressions, so that
+// tables derived from them (loadLine's on AVR) are made at compile time.
+constexpr char kFieldsA[] INSTINCT_FLASH = "ins";
+constexpr char kFieldsP[] INSTINCT_FLASH = "i";
+constexpr char kFieldsC[] INSTINCT_FLASH = "ib";
+constexpr char kFieldsE[] INSTINCT_FLASH = "iprnnncsnn";
+constexpr char kFieldsL[] INSTINCT_FLASH = "iprn";
+constexpr char kFieldsD[] INSTINCT_FLASH = "irnuncsssnnn";
+}  // namespace detail
+
 inline const char* fieldSpec(Kind k) {
-  static const char kA[] INSTINCT_FLASH = "ins";
-  static const char kP[] INSTINCT_FLASH = "i";
-  static const char kC[] INSTINCT_FLASH = "ib";
-  static const char kE[] INSTINCT_FLASH = "iprnnncsnn";
-  static const char kL[] INSTINCT_FLASH = "iprn";
-  static const char kD[] INSTINCT_FLASH = "irnuncsssnnn";
   // By table, in kind order: one read where a switch took 27 cycles on AVR.
-  static const char* const kSpecs[kKinds] INSTINCT_FLASH = {kA, kP, kC, kE, kL, kD};
+  static const char* const kSpecs[kKinds] INSTINCT_FLASH = {detail::kFieldsA, detail::kFieldsP, detail::kFieldsC,
+                                                            detail::kFieldsE, detail::kFieldsL, detail::kFieldsD};
   return static_cast<const char*>(flashPointer(kSpecs + kindIndex(k)));
 }
 

@@ -176,8 +176,14 @@ inline uint16_t findSlot(const PlanView<Id, RamMem>& v, const uint16_t* slots, u
 
 }  // namespace detail
 
+namespace detail {
+struct PlainLineAsm;  // loadLine's AVR assembly (commands.h): it adds a record as addAt does
+}  // namespace detail
+
 template <class Id>
 class Planner {
+  friend struct detail::PlainLineAsm;
+
  public:
   using IdType = Id;
   using Traits = IdTraits<Id>;
