@@ -608,6 +608,10 @@ class Planner {
     uint8_t* const slots = parentSlot(k, 0);  // ID-wide, one per element
     auto slot = [&](Id e) { return slots + static_cast<size_t>(e) * sizeof(Id); };
     auto at = [&](Id d) { return order + static_cast<size_t>(d) * sizeof(Id); };
+    // The node firsts, held here: read through the member, they were
+    // loaded again after every store (AVR).
+    uint8_t* const firsts = union_;
+    auto firstSlot = [&](Wide<Id> j) { return firsts + j * sizeof(Id); };
     // Firsts from the counts; then each element's place in its run, in plan
     // order, the firsts, advanced past each run, shifted back.
     Id first = 0;
@@ -649,14 +653,23 @@ class Planner {
     // takes the record at order[d] by a swap, which leaves the one it held
     // where the next swap takes it from. Swaps, not a record held aside:
     // no stack for it.
-    for (Id d = 0; d < n; ++d)
+    // The record at place j is found once, as the one the swap before took
+    // from (AVR, R5 Plan6: with the firsts held, group 14.0k -> 13.5k cycles).
+    for (Id d = 0; d < n; ++d) {
+      Id from = readId<Id, RamMem>(at(d));
+      writeId<Id>(at(d), d);
+      if (from == d) continue;
+      uint8_t* x = move.record(d);
       for (Id j = d;;) {
-        const Id from = readId<Id, RamMem>(at(j));
+        uint8_t* const y = move.record(from);
+        move.swap(x, y, j, from);
+        x = y;
+        j = from;
+        from = readId<Id, RamMem>(at(j));
         writeId<Id>(at(j), j);
         if (from == d) break;
-        move(j, from);
-        j = from;
       }
+    }
 #if INSTINCT_ID_DIRECTORY
     if (cfg_.idIndex)
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
@@ -678,11 +691,10 @@ class Planner {
 #endif
     }
     uint8_t* record(Id i) const { return records + View::scaled(i, size); }
-    // Inline and apart from the flags: the byte swap alone needs no saved
-    // registers, where one body for both cost 60 cycles a swap on AVR.
-    __attribute__((always_inline)) void operator()(Id a, Id b) const {
-      uint8_t* x = record(a);
-      uint8_t* y = record(b);
+    // Records a and b, at x and y. Inline and apart from the flags: the
+    // byte swap alone needs no saved registers, where one body for both
+    // cost 60 cycles a swap on AVR.
+    __attribute__((always_inline)) void swap(uint8_t* x, uint8_t* y, Id a, Id b) const {
       uint8_t n = size;
       do {
         const uint8_t t = *x;
@@ -691,6 +703,8 @@ class Planner {
       } while (--n);
 #if INSTINCT_MONITOR
       if (rt) swapFlags(a, b);
+#else
+      (void)a, (void)b;
 #endif
     }
 #if INSTINCT_MONITOR
