@@ -455,8 +455,8 @@ __attribute__((noinline)) CommandResult runLine(Planner<Id>& t, const char* line
 // A plan line as a plan file writes it, `PLAN A x ` or `A x ` with one space
 // each and x a kind letter, then numbers in range, blank-separated by
 // spaces, to the end of the text, with room for it and a new ID: added here
-// at once; any other line, or one with anything else in it, is left to
-// runLine, which reads it again from its start. Such a line is what runLine
+// at once (true); any other line, or one with anything else in it, loadLine
+// leaves to runLine, which reads it again from its start. Such a line is what runLine
 // would make of it, found with fewer tests: no tab, comment or line end to
 // look for, a sign only in a signed field, and no column to keep, as a line
 // that is refused is read again (AVR, R5 Plan6: a line 846 -> 730 cycles at
@@ -540,28 +540,29 @@ other:
 }
 
 #if defined(__AVR__) && INSTINCT_AVR_ASM && !INSTINCT_ID_DIRECTORY
-// loadLine with 8-bit IDs in hand-written AVR (R5 Plan6: a line ~700 -> ~330
-// cycles), the C++ above being the reference: the same plain lines, each
-// added as addAt adds it, and every other line, or one this takes less than
-// the C++ does (a line of 256 characters or more, a NUL, a linked plan), left
-// to runLine. Its fields are read by class bytes made at compile time from
-// the field specs (kFields*), where the C++ tests type letters.
+// loadLine with 8-bit IDs in hand-written AVR (R5 Plan6: a line 696 -> 437
+// cycles at the median), the C++ above being the reference: the same plain
+// lines, each added as addAt adds it, and every other line, or one this
+// takes less than the C++ does (a line of 256 characters or more, a NUL, a
+// linked plan), left to runLine. Its fields are read by class bytes made at
+// compile time from the field specs (kFields*), where the C++ tests type
+// letters. RobotLink.PlanLinesLoadOnTheRobotAsOnTheHost holds it to the C++.
 struct PlainLineAsm {
   // A field's class: what its value may be and how it is written (8-bit IDs).
-  static constexpr uint8_t kField = 0x80;    // any field (0 ends the kind's list)
-  static constexpr uint8_t kWide = 0x01;     // two bytes (u, s)
-  static constexpr uint8_t kSigned = 0x02;   // takes a sign; at most 32767 without (s)
-  static constexpr uint8_t kSpecial = 0x40;  // one of the three below
-  static constexpr uint8_t kParent = 0x04;   // kept for the parent slot, not written (p)
-  static constexpr uint8_t kOwnId = 0x08;    // not 0, and the ID checked for duplicates (i)
-  static constexpr uint8_t kFlag = 0x10;     // 0 or 1 (b)
+  static constexpr uint8_t kField = 0x80;   // any field (0 ends the kind's list)
+  static constexpr uint8_t kByte = 0x40;    // a byte, 0..255 (c, n, r): the most, tested first
+  static constexpr uint8_t kWide = 0x01;    // two bytes (u, s)
+  static constexpr uint8_t kSigned = 0x02;  // takes a sign; at most 32767 without (s)
+  static constexpr uint8_t kParent = 0x04;  // kept for the parent slot, not written (p)
+  static constexpr uint8_t kOwnId = 0x08;   // not 0, and the ID checked for duplicates (i)
+  static constexpr uint8_t kFlag = 0x10;    // 0 or 1 (b)
   static constexpr uint8_t classOf(char t) {
-    return t == 'i'   ? kField | kSpecial | kOwnId
-           : t == 'p' ? kField | kSpecial | kParent
-           : t == 'b' ? kField | kSpecial | kFlag
+    return t == 'i'   ? kField | kOwnId
+           : t == 'p' ? kField | kParent
+           : t == 'b' ? kField | kFlag
            : t == 'u' ? kField | kWide
            : t == 's' ? kField | kWide | kSigned
-                      : kField;  // c, n, r: a byte, 0..255
+                      : kField | kByte;  // c, n, r
   }
   // The table: 16 bytes by kind letter - 'A', the offset of the kind's entry
   // (0: no kind); 8 bytes 1 << i; then each kind's entry: its index, its
@@ -698,8 +699,6 @@ struct PlainLineAsm {
         "ld r20, X+\n\t"
         "cpi r20, ' '\n\t"
         "breq 11b\n\t"
-        "tst r19\n\t"
-        "breq 92f\n\t"  // more than the fields
         "subi r20, '0'\n\t"
         "cpi r20, 10\n\t"
         "brsh 95f\n\t"
@@ -732,11 +731,9 @@ struct PlainLineAsm {
         // A value below 256 in r21.
         "16:\n\t"
         "brts 17f\n\t"
-        "sbrc r19, 6\n\t"  // kSpecial
+        "sbrs r19, 6\n\t"  // kByte
         "rjmp 40f\n\t"
         "st Y+, r21\n\t"
-        "sbrc r19, 0\n\t"  // kWide
-        "st Y+, r1\n\t"
         "rjmp 10b\n"
         "17:\n\t"  // -v: a signed field's two bytes
         "clt\n\t"
@@ -746,11 +743,15 @@ struct PlainLineAsm {
         "st Y+, r22\n\t"
         "rjmp 10b\n"
         "40:\n\t"
+        "sbrc r19, 0\n\t"  // kWide
+        "rjmp 43f\n\t"
         "sbrc r19, 2\n\t"  // kParent
         "rjmp 41f\n\t"
         "sbrc r19, 4\n\t"  // kFlag
         "rjmp 42f\n\t"
-        "tst r21\n\t"  // kOwnId: not 0
+        "sbrs r19, 3\n\t"  // kOwnId, or 0: more numbers than fields
+        "rjmp 93f\n\t"
+        "tst r21\n\t"  // not 0
         "breq 93f\n\t"
         "mov %[id], r21\n\t"
         "st Y+, r21\n\t"
@@ -762,6 +763,10 @@ struct PlainLineAsm {
         "cpi r21, 2\n\t"
         "brsh 93f\n\t"
         "st Y+, r21\n\t"
+        "rjmp 10b\n"
+        "43:\n\t"
+        "st Y+, r21\n\t"
+        "st Y+, r1\n\t"
         "rjmp 10b\n"
         "93:\n\t"
         "rjmp 90f\n"
