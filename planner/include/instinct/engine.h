@@ -365,22 +365,10 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "push r28\n\t"
         "push r29\n\t"
         "tst %[k]\n\t"
-        "brne 1f\n"
-        "80:\n\t"
-        "rjmp 8f\n"
-        // TR, FL: v = 0. Codes 6-255 are bad: they read the sense, then
-        // never release (one test for the common codes 0-3: R5 max -12).
-        "4:\n\t"
-        "cpi r24, 6\n\t"
-        "brsh 22f\n\t"
-        "cpi r24, 4\n\t"
-        "ldi r24, 0\n\t"
-        "ldi r25, 0\n\t"
-        "breq 41f\n\t"
-        "rjmp 7f\n"
-        "41:\n\t"
-        "rjmp 6f\n"
-        // Next drive: d, Z = s = drives + 6d, Y = records + 16d.
+        "breq 80f\n"
+        // Next drive: d, Z = s = drives + 6d, Y = records + 16d. The common
+        // path (a GT or LT not latched, not released) runs straight down to
+        // the loop's end; the rest is after the loop.
         "1:\n\t"
         "movw r30, %[order]\n\t"
         "ld %[d], Z+\n\t"
@@ -398,7 +386,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "adc r29, %B[records]\n\t"
         "ldd r24, Z+3\n\t"  // runtimePriority 0: this and the rest never run
         "tst r24\n\t"
-        "breq 80b\n\t"
+        "breq 80f\n\t"
         "ldd %[flags], Z+5\n\t"
         "sbrc %[flags], 3\n\t"  // kDriveHasInterval
         "rjmp 5f\n"
@@ -411,7 +399,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "std Z+5, r20\n\t"
         "ldd r24, Y+6\n\t"
         "cpi r24, 4\n\t"
-        "brsh 4b\n"
+        "brsh 4f\n"
         "22:\n\t"
         "ldd r22, Y+5\n\t"
         "ldi r23, 0\n\t"
@@ -422,66 +410,39 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
 #else
         "icall\n\t"
 #endif
-        // v in r25:r24, t in r19:r18, the comparator in r20.
+        // v in r25:r24, t in r19:r18, the comparator in r20. GT first, then
+        // LT; latched (the latch bit, then the status) off the common path.
+        "ldd r20, Y+6\n\t"
         "ldd r18, Y+7\n\t"
         "ldd r19, Y+8\n\t"
-        "ldd r20, Y+6\n\t"
         "cpi r20, 2\n\t"
-        "brsh 3f\n\t"
-        // EQ (0), NE (1): released when (v == t) differs from the code.
-        "ldi r21, 1\n\t"
-        "cp r24, r18\n\t"
-        "cpc r25, r19\n\t"
-        "breq 20f\n\t"
-        "clr r21\n"
-        "20:\n\t"
-        "cpse r21, r20\n\t"
-        "rjmp 6f\n\t"
-        "rjmp 7f\n"
-        // GT (2), LT (3); a bad code never releases. Latched (not NOT_RUNNING,
-        // latch bit set): the hysteresis in r27:r26, flexible if INTERRUPTED.
-        "3:\n\t"
-        "cpi r20, 4\n\t"
-        "brsh 7f\n\t"
-        "mov r21, %[flags]\n\t"
-        "andi r21, 3\n\t"
-        "breq 31f\n\t"
-        "sbrs %[flags], 2\n\t"
-        "rjmp 31f\n\t"
-        "ldd r26, Y+9\n\t"
-        "ldd r27, Y+10\n\t"
-        "cpi r21, 2\n\t"
-        "brne 32f\n\t"
-        "ldd r26, Y+11\n\t"
-        "ldd r27, Y+12\n"
-        "32:\n\t"
-        "cpi r20, 3\n\t"
-        "breq 34f\n\t"
-        "sub r18, r26\n\t"  // GT: v > t - h
-        "sbc r19, r27\n\t"
-        "brvc 33f\n\t"
-        "rjmp 35f\n"
-        "34:\n\t"
-        "add r18, r26\n\t"  // LT: v < t + h
-        "adc r19, r27\n\t"
-        "brvc 36f\n"
-        "35:\n\t"  // beyond the int16 range: passed by every value if h > 0
-        "cp r1, r26\n\t"
-        "cpc r1, r27\n\t"
-        "brlt 6f\n\t"
-        "rjmp 7f\n"
-        "31:\n\t"
-        "cpi r20, 3\n\t"
-        "breq 36f\n"
-        "33:\n\t"
+        "brne 30f\n\t"
+        "sbrc %[flags], 2\n\t"
+        "rjmp 32f\n"
+        "33:\n\t"  // GT: released when t < v
         "cp r18, r24\n\t"
         "cpc r19, r25\n\t"
-        "brlt 6f\n\t"
-        "rjmp 7f\n"
-        "36:\n\t"
-        "cp r24, r18\n\t"
-        "cpc r25, r19\n\t"
-        "brge 7f\n"
+        "brlt 6f\n"
+        // Not released (stored so above). Left with cv = v for a Sense event
+        // or for a RUNNING drive.
+        "7:\n\t"
+        "sbrc %[flags], 0\n\t"  // RUNNING (status 3 does not occur)
+        "rjmp 72f\n\t"
+        "tst %[monitorOn]\n\t"
+        "brne 72f\n"
+        "71:\n\t"
+        "dec %[k]\n\t"
+        "brne 1b\n"
+        "80:\n\t"
+        "rjmp 8f\n"
+        // TR, FL: v = 0. Codes 6-255 are bad: read the sense above.
+        "4:\n\t"
+        "cpi r24, 6\n\t"
+        "brsh 22b\n\t"
+        "cpi r24, 4\n\t"
+        "ldi r24, 0\n\t"
+        "ldi r25, 0\n\t"
+        "brne 7b\n"
         // Released: latched; cv = v, records = its record (Y).
         "6:\n\t"
         "ldi r20, 6\n\t"
@@ -496,17 +457,6 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "movw %[cv], r24\n\t"
         "movw %[records], r28\n\t"
         "rjmp 9f\n"
-        // Not released (stored so above). Left with cv = v for a Sense event
-        // or for a RUNNING drive.
-        "7:\n\t"
-        "sbrc %[flags], 0\n\t"  // RUNNING (status 3 does not occur)
-        "rjmp 72f\n\t"
-        "tst %[monitorOn]\n\t"
-        "brne 72f\n"
-        "71:\n\t"
-        "dec %[k]\n\t"
-        "breq 8f\n\t"
-        "rjmp 1b\n"
         "72:\n\t"
         "dec %[k]\n\t"
         "movw %[cv], r24\n\t"
@@ -514,6 +464,66 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "ori r20, 0x80\n\t"  // kStopped
         "mov %[flags], r20\n\t"
         "rjmp 9f\n"
+        // LT (3); EQ (0), NE (1); codes 6-255 are bad: they read the sense,
+        // then never release.
+        "30:\n\t"
+        "cpi r20, 3\n\t"
+        "brne 34f\n\t"
+        "sbrc %[flags], 2\n\t"
+        "rjmp 32f\n"
+        "35:\n\t"  // LT: released when v < t
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "brlt 6b\n\t"
+        "rjmp 7b\n"
+        "34:\n\t"
+        "cpi r20, 2\n\t"
+        "brsh 7b\n\t"
+        // EQ, NE: released when (v == t) differs from the code.
+        "ldi r21, 1\n\t"
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "breq 36f\n\t"
+        "clr r21\n"
+        "36:\n\t"
+        "cpse r21, r20\n\t"
+        "rjmp 6b\n\t"
+        "rjmp 7b\n"
+        // GT, LT with the latch bit: latched unless NOT_RUNNING; then the
+        // hysteresis in r27:r26, flexible if INTERRUPTED.
+        "32:\n\t"
+        "mov r21, %[flags]\n\t"
+        "andi r21, 3\n\t"
+        "brne 37f\n\t"
+        "cpi r20, 3\n\t"
+        "breq 35b\n\t"
+        "rjmp 33b\n"
+        "37:\n\t"
+        "ldd r26, Y+9\n\t"
+        "ldd r27, Y+10\n\t"
+        "cpi r21, 2\n\t"
+        "brne 38f\n\t"
+        "ldd r26, Y+11\n\t"
+        "ldd r27, Y+12\n"
+        "38:\n\t"
+        "cpi r20, 3\n\t"
+        "breq 39f\n\t"
+        "sub r18, r26\n\t"  // GT: v > t - h
+        "sbc r19, r27\n\t"
+        "brvs 31f\n\t"
+        "rjmp 33b\n"
+        "39:\n\t"
+        "add r18, r26\n\t"  // LT: v < t + h
+        "adc r19, r27\n\t"
+        "brvs 31f\n\t"
+        "rjmp 35b\n"
+        "31:\n\t"  // beyond the int16 range: passed by every value if h > 0
+        "cp r1, r26\n\t"
+        "cpc r1, r27\n\t"
+        "brge 311f\n\t"
+        "rjmp 6b\n"
+        "311:\n\t"
+        "rjmp 7b\n"
         // The interval gate, skipped for a RUNNING drive; Z = s. The counter
         // is reloaded when it passes, even if the releaser then fails; closed,
         // the drive is not RUNNING and reads no sense: no event.
