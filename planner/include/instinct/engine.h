@@ -127,39 +127,41 @@ class Engine {
   // only for a GT or LT, after the sense is read.
   template <bool kDrive, class LatchOf>
   __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t& v);
-  Status execAction(Id a);
-  Id enterPattern(Id p);
-  Status leavePattern(Id p, Status r);
-  Id enterCompetence(Id c);
-  Status leaveCompetence(Id c, Status r);
+  // on: monitorOn_, held by the walk (AVR: in a register, not read from
+  // memory at each of its tests).
+  Status execAction(Id a, uint8_t on);
+  Id enterPattern(Id p, uint8_t on);
+  Status leavePattern(Id p, Status r, uint8_t on);
+  Id enterCompetence(Id c, uint8_t on);
+  Status leaveCompetence(Id c, Status r, uint8_t on);
   __attribute__((noinline)) Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
   // Counters and events. They compile to nothing when switched off. The
   // execution is counted before its event, as the 2016 planner counted it:
   // a monitor that reads the counters (the Robot World's log, WORLD §16.1)
   // sees this execution counted.
-  __attribute__((always_inline)) void executed(Kind k, Id i) {
+  __attribute__((always_inline)) void executed(Kind k, Id i, uint8_t on) {
 #if INSTINCT_COUNTERS
     bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
 #endif
-    emit(Event::Executed, k, i);
+    emit(Event::Executed, k, i, on);
   }
   // Counts a success, then emits the event for result r (SPEC §5 step 4).
-  __attribute__((always_inline)) void finished(Kind k, Id i, Status r) {
+  __attribute__((always_inline)) void finished(Kind k, Id i, Status r, uint8_t on) {
 #if INSTINCT_COUNTERS
     if (statusOf(r) == SUCCESS) bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
 #endif
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitResult(k, i, r);
+    if (on) emitResult(k, i, r);
 #else
-    (void)k, (void)i, (void)r;
+    (void)k, (void)i, (void)r, (void)on;
 #endif
   }
-  __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
+  __attribute__((always_inline)) void emit(Event e, Kind k, Id i, uint8_t on) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(e, k, i, 0);
+    if (on) emitSlow(e, k, i, 0);
 #else
-    (void)e, (void)k, (void)i;
+    (void)e, (void)k, (void)i, (void)on;
 #endif
   }
   // After the releaser of drive or CE i: v is the value it read (0 for TR/FL).
@@ -218,8 +220,14 @@ class Engine {
     if (f == last) *f = static_cast<uint8_t>(*f & ~((end & 1) ? kLow : (kLow | kHigh)));
   }
   // The CE's releaser; a CE it does not release is marked NOT_RELEASED.
-  // Out of line: called from several places.
-  __attribute__((noinline)) bool releases(Id ce, const CERec<Id>* rec);
+  __attribute__((always_inline)) inline bool releases(Id ce, const CERec<Id>* rec);
+  // The first CE of [ce, end) that releases(), rec its record, or end; a CE
+  // of priority 0 ends the scan (quirk: it is never taken, so it is never a
+  // competence's `current` either: findNextCE finds none below the priority
+  // of a CE that ran). One call for a competence's whole entry scan: the
+  // registers it keeps across the sense callbacks are saved once, not once
+  // per CE (AVR: R5 max -N).
+  __attribute__((noinline)) Id releasedCE(Id ce, Id end, const CERec<Id>* rec);
 };
 
 template <class Id, class Mem>
@@ -587,7 +595,8 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
       f = static_cast<uint8_t>((f & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Interrupted));
     }
   }
-  executed(Kind::Drive, d);
+  const uint8_t on = monitorOn_;
+  executed(Kind::Drive, d, on);
   PathBuf<Id, kAsm> buf;
   Id* const path = buf.at();
   PathDepth depth = 0;
@@ -596,26 +605,26 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
   for (;;) {
     const Id nA = plan_.n(Kind::Action);
     if (h < nA) {
-      r = execAction(h);
+      r = execAction(h, on);
       break;
     }
     const Id j = static_cast<Id>(h - nA);
     const Id nP = plan_.n(Kind::ActionPattern);
     if (j < nP) {
-      const Id e = enterPattern(j);
+      const Id e = enterPattern(j, on);
       if (e == kNone) {
         r = ERROR;
         break;
       }
-      executed(Kind::ActionPatternElement, e);
+      executed(Kind::ActionPatternElement, e, on);
       h = static_cast<Id>(rd<Mem>(plan_.ape(e)->child));
     } else {
-      const Id ce = enterCompetence(static_cast<Id>(j - nP));
+      const Id ce = enterCompetence(static_cast<Id>(j - nP), on);
       if (ce == kNone) {
         r = FAIL;
         break;
       }
-      executed(Kind::CompetenceElement, ce);
+      executed(Kind::CompetenceElement, ce, on);
       h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
     }
     path[depth++] = j;
@@ -623,9 +632,9 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
   while (depth) {
     const Id j = path[--depth];
     const Id nP = plan_.n(Kind::ActionPattern);
-    r = j < nP ? leavePattern(j, r) : leaveCompetence(static_cast<Id>(j - nP), r);
+    r = j < nP ? leavePattern(j, r, on) : leaveCompetence(static_cast<Id>(j - nP), r, on);
   }
-  finished(Kind::Drive, d, r);
+  finished(Kind::Drive, d, r, on);
   DriveRt<Id>& s = rt_.drives[d];
   if (statusOf(r) == IN_PROGRESS) {
     s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Running));
@@ -729,13 +738,14 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
   const uint8_t* const rel = rec->senseID.b;  // rec: plan_.ce(ce), which the callers have at hand
-  // The latch is worked out before the sense is read (nothing the callback
-  // can do changes it), and the flags byte again after it: across the
-  // callback only rel, ce and latch stay live.
-  uint8_t latch = 0;
-  if (driveStatus_ != DriveStatus::NotRunning && (rt_.ceNibble(ce) & rtbits::kCELatched))
-    latch = driveStatus_ == DriveStatus::Interrupted ? 2 : 1;
-  const auto latchOf = [&]() __attribute__((always_inline)) { return latch; };
+  // The latch is worked out after the sense is read, and only for a GT or
+  // LT (nothing the callback can do changes it): across the callback only
+  // rel and ce stay live.
+  const auto latchOf = [&]() __attribute__((always_inline)) {
+    return static_cast<uint8_t>(driveStatus_ == DriveStatus::NotRunning || !(rt_.ceNibble(ce) & rtbits::kCELatched) ? 0
+                                : driveStatus_ == DriveStatus::Interrupted                                     ? 2
+                                                                                                               : 1);
+  };
   int16_t v;
   const bool released = checkReleaser<false>(rel, latchOf, v);
   ce = opaque(ce);
@@ -751,8 +761,17 @@ bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
 }
 
 template <class Id, class Mem>
-Status Engine<Id, Mem>::execAction(Id a) {
-  executed(Kind::Action, a);
+Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec) {
+  for (; ce < end; ++ce, ++rec) {
+    if (rd<Mem>(rec->priority) == 0) break;
+    if (releases(ce, rec)) return ce;
+  }
+  return end;
+}
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
+  executed(Kind::Action, a, on);
   const ActionRec<Id>* rec = plan_.action(a);
   uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
   const uint8_t bit = bitOf(a);
@@ -760,30 +779,30 @@ Status Engine<Id, Mem>::execAction(Id a) {
                                        static_cast<int16_t>(rd<Mem>(rec->actionValue)),
                                        (bits & bit) != 0);
   bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
-  finished(Kind::Action, a, r);
+  finished(Kind::Action, a, r, on);
   return r;
 }
 
 // A pattern's element for this cycle (SPEC §8), or kNone after reporting
 // ERROR. APE states are implicit: those before `current` in the run succeeded.
 template <class Id, class Mem>
-Id Engine<Id, Mem>::enterPattern(Id p) {
-  executed(Kind::ActionPattern, p);
+Id Engine<Id, Mem>::enterPattern(Id p, uint8_t on) {
+  executed(Kind::ActionPattern, p, on);
   const Id current = rt_.patternCurrent[p];
   if (current) return static_cast<Id>(current - 1);
   const Id e = plan_.firstAPE(p);
   if (e >= plan_.endAPE(p) || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
-    finished(Kind::ActionPattern, p, ERROR);
+    finished(Kind::ActionPattern, p, ERROR, on);
     return kNone;
   }
   return e;
 }
 
 template <class Id, class Mem>
-Status Engine<Id, Mem>::leavePattern(Id p, Status r) {
+Status Engine<Id, Mem>::leavePattern(Id p, Status r, uint8_t on) {
   Id& current = rt_.patternCurrent[p];
   const Id e = current ? static_cast<Id>(current - 1) : plan_.firstAPE(p);
-  finished(Kind::ActionPatternElement, e, r);
+  finished(Kind::ActionPatternElement, e, r, on);
   switch (statusOf(r)) {
     case SUCCESS: {
       const Id next = static_cast<Id>(e + 1);
@@ -798,7 +817,7 @@ Status Engine<Id, Mem>::leavePattern(Id p, Status r) {
     case IN_PROGRESS: current = static_cast<Id>(e + 1); break;
     default: current = 0; break;
   }
-  finished(Kind::ActionPattern, p, r);
+  finished(Kind::ActionPattern, p, r, on);
   return r;
 }
 
@@ -831,8 +850,8 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
 // The CE a competence runs this cycle (SPEC §7), made its `current`; or
 // kNone after reporting FAIL and clearing the competence.
 template <class Id, class Mem>
-Id Engine<Id, Mem>::enterCompetence(Id c) {
-  executed(Kind::Competence, c);
+Id Engine<Id, Mem>::enterCompetence(Id c, uint8_t on) {
+  executed(Kind::Competence, c, on);
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
   Id& current = rt_.competenceCurrent[c];
@@ -841,14 +860,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     // Entry: highest released CE, trying groups from the top. SPEC §7 sets
     // every CE to NOT_TESTED first; they already are, as every way of
     // clearing `current` clears them too.
-    const CERec<Id>* rec = plan_.ce(first);
-    for (Id i = first; i < end; ++i, ++rec) {
-      if (rd<Mem>(rec->priority) == 0) break;  // quirk: priority 0 is never taken
-      if (releases(i, rec)) {
-        ce = i;
-        break;
-      }
-    }
+    ce = releasedCE(first, end, plan_.ce(first));
   } else {
     // Resume (Drive Execution Optimisation): keep the focus on `current`.
     ce = static_cast<Id>(current - 1);
@@ -867,7 +879,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
       // A running pattern below: the CE is not re-checked (SPEC §8).
       const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
       const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
-      if (reflex || releases(ce, crec)) break;
+      if (reflex || releasedCE(ce, static_cast<Id>(ce + 1), crec) == ce) break;
       // AND: the focus is lost. OR: a sibling of its group may take it.
       if (!isOr(c)) {
         ce = end;
@@ -878,7 +890,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     }
   }
   if (ce == end) {
-    finished(Kind::Competence, c, FAIL);
+    finished(Kind::Competence, c, FAIL, on);
     current = 0;
     clearCompetence(first, end);
     return kNone;
@@ -889,7 +901,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
 
 // The CE's result (retries, SPEC §5), then the competence's (SPEC §7).
 template <class Id, class Mem>
-Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
+Status Engine<Id, Mem>::leaveCompetence(Id c, Status r, uint8_t on) {
   Id& current = rt_.competenceCurrent[c];
   const Id ce = static_cast<Id>(current - 1);
   const CERec<Id>* rec = plan_.ce(ce);
@@ -905,12 +917,12 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
       retryCount = 0;
     }
   }
-  finished(Kind::CompetenceElement, ce, r);
+  finished(Kind::CompetenceElement, ce, r, on);
   if (statusOf(r) == IN_PROGRESS) {
     // The common case under a running drive: `current` already names ce, and
     // nothing else of the competence is needed.
     setCEStateInline(ce, CEState::InProgress);  // inline here: R5 max -22 cycles
-    finished(Kind::Competence, c, r);
+    finished(Kind::Competence, c, r, on);
     return r;
   }
   const Id first = plan_.firstCE(c);
@@ -934,7 +946,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
       }
     }
   }
-  finished(Kind::Competence, c, r);
+  finished(Kind::Competence, c, r, on);
   if (statusOf(r) != IN_PROGRESS) {
     current = 0;
     clearCompetence(first, end);
