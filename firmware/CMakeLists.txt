@@ -189,6 +189,11 @@ foreach(mcu IN LISTS INSTINCT_FW_MCUS)
     fw_bench(demo_${mcu}_${engine}_events ${CMAKE_CURRENT_SOURCE_DIR}/plans/demo.inst 8 ${engine} ${mcu} EVENTS
              ${fw_scn}/demo.scn)
   endforeach()
+  # Releasers at the edges of the int16 range, through the hand-written AVR
+  # releaser loops (8-bit IDs, plan in RAM), with and without the monitor.
+  fw_bench(edges_${mcu}_core ${CMAKE_CURRENT_SOURCE_DIR}/plans/edges.inst 8 core ${mcu} ${fw_scn}/edges.scn)
+  fw_bench(edges_${mcu}_core_events ${CMAKE_CURRENT_SOURCE_DIR}/plans/edges.inst 8 core ${mcu} EVENTS
+           ${fw_scn}/edges.scn)
   # The project's bundled plans (plans/), each with its scenario.
   file(GLOB fw_bundled ${PROJECT_SOURCE_DIR}/plans/*.inst)
   foreach(plan IN LISTS fw_bundled)

@@ -73,6 +73,11 @@ class Engine {
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
+  // The drives in order before the first of runtime priority 0 (quirk: it
+  // and the rest never run), counted by sortDrives: every change of a
+  // runtime priority marks the order dirty, so it is sorted before the
+  // cycle. The drive loop then does not test each drive's priority.
+  Id runnable_ = 0;
 
   // "No element": element counts stay below the largest ID.
   static constexpr Id kNone = kMax;
@@ -226,8 +231,17 @@ class Engine {
   // competence's `current` either: findNextCE finds none below the priority
   // of a CE that ran). One call for a competence's whole entry scan: the
   // registers it keeps across the sense callbacks are saved once, not once
-  // per CE (AVR: R5 max -N).
-  __attribute__((noinline)) Id releasedCE(Id ce, Id end, const CERec<Id>* rec);
+  // per CE (AVR, C++: R5 max -127 cycles). Tag<true>: hand-written AVR for
+  // 8-bit IDs and a plan in RAM.
+  __attribute__((noinline)) Id releasedCE(Id ce, Id end, const CERec<Id>* rec) {
+    return releasedCE(ce, end, rec, Tag<kAsm>());
+  }
+  template <class = void>
+  __attribute__((always_inline)) inline Id releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<false>);
+#if defined(__AVR__)
+  template <class = void>
+  __attribute__((always_inline)) inline Id releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>);
+#endif
 };
 
 template <class Id, class Mem>
@@ -268,6 +282,10 @@ void Engine<Id, Mem>::sortDrives() {
     }
     order[j] = d;
   }
+  // Sorted highest first: the drives of priority 0 are at the end.
+  Id k = n;
+  while (k && dr[order[k - 1]].runtimePriority == 0) --k;
+  runnable_ = k;
   rt_.orderDirty = 0;
 }
 
@@ -293,10 +311,9 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
   // max -42 cycles).
   DriveRt<Id>* const drives = rt_.drives;
   const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
-  for (Id k = plan_.n(Kind::Drive); k; --k) {
+  for (Id k = runnable_; k; --k) {
     d = *order++;
     DriveRt<Id>& s = drives[d];
-    if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const uint8_t flags = s.flags;
     status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
     rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
@@ -363,7 +380,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
 #else
   const uint8_t monitorOn = 0;
 #endif
-  uint8_t k = plan_.n(Kind::Drive);
+  uint8_t k = runnable_;
   uint8_t dr, flags;
   uintptr_t cv;  // the callback's context in, the value read out
   for (;;) {
@@ -392,9 +409,6 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "adc r31, %B[drives]\n\t"
         "add r28, %A[records]\n\t"
         "adc r29, %B[records]\n\t"
-        "ldd r24, Z+3\n\t"  // runtimePriority 0: this and the rest never run
-        "tst r24\n\t"
-        "breq 80f\n\t"
         "ldd %[flags], Z+5\n\t"
         "sbrc %[flags], 3\n\t"  // kDriveHasInterval
         "rjmp 5f\n"
@@ -761,7 +775,8 @@ bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
 }
 
 template <class Id, class Mem>
-Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec) {
+template <class>
+Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<false>) {
   for (; ce < end; ++ce, ++rec) {
     if (rd<Mem>(rec->priority) == 0) break;
     if (releases(ce, rec)) return ce;
@@ -769,15 +784,202 @@ Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec) {
   return end;
 }
 
+#if defined(__AVR__)
+// The loop above in AVR assembly, for 8-bit IDs and a plan in RAM (a CE
+// read: about 100 cycles of avr-gcc's, 60 here). Across the sense callback
+// it keeps the record in Y and its operands in r2-r17, which the function
+// saves once for the scan (the asm clobbers every call-clobbered register,
+// so the compiler puts nothing there that the callback would lose). With
+// the monitor on it leaves the loop after each CE it reads, for the C++ to
+// emit the Sense event.
+template <class Id, class Mem>
+template <class>
+Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>) {
+  static_assert(sizeof(CERec<Id>) == 10, "the offsets below");
+  static_assert(static_cast<uint8_t>(DriveStatus::NotRunning) == 0 &&
+                    static_cast<uint8_t>(DriveStatus::Interrupted) == 2 &&
+                    static_cast<uint8_t>(CEState::NotReleased) == 5 && rtbits::kCELatched == 8,
+                "the state tests below");
+  static_assert(CMP_EQ == 0 && CMP_NE == 1 && CMP_GT == 2 && CMP_LT == 3 && CMP_TR == 4 && CMP_FL == 5,
+                "the comparator dispatch below");
+  uint8_t* const flags = rt_.ceFlags;
+  const uint8_t ds = static_cast<uint8_t>(driveStatus_);
+  const Env* const env = &env_;
+#if INSTINCT_MONITOR
+  const uint8_t on = monitorOn_;
+#else
+  const uint8_t on = 0;
+#endif
+  for (;;) {
+    // Out: ce, the CE released or end; with the monitor on, the first CE it
+    // read (released or not), or end. v: the value that CE's releaser read.
+    int16_t v;
+    __asm__ volatile(
+        // Next CE: ce, Y = its record. A priority 0 ends the scan.
+        "1:\n\t"
+        "cp %[ce], %[end]\n\t"
+        "brsh 90f\n\t"
+        "ldd r24, Y+2\n\t"
+        "tst r24\n\t"
+        "breq 90f\n\t"
+        "ldd r24, Y+5\n\t"  // TR, FL read no sense
+        "cpi r24, 4\n\t"
+        "brsh 4f\n"
+        "2:\n\t"
+        "ldd r22, Y+4\n\t"
+        "ldi r23, 0\n\t"
+        "movw r30, %[env]\n\t"
+        "ldd r24, Z+%[ctx]\n\t"
+        "ldd r25, Z+%[ctx]+1\n\t"
+        "ldd r0, Z+%[rs]\n\t"
+        "ldd r31, Z+%[rs]+1\n\t"
+        "mov r30, r0\n\t"
+#if defined(__AVR_HAVE_EIJMP_EICALL__)
+        "eicall\n\t"
+#else
+        "icall\n\t"
+#endif
+        // v in r25:r24, t in r19:r18, the comparator in r20, ce's flags
+        // byte in r21 (Z its address).
+        "ldd r20, Y+5\n\t"
+        "ldd r18, Y+6\n\t"
+        "ldd r19, Y+7\n\t"
+        "mov r30, %[ce]\n\t"
+        "lsr r30\n\t"
+        "ldi r31, 0\n\t"
+        "add r30, %A[flags]\n\t"
+        "adc r31, %B[flags]\n\t"
+        "ld r21, Z\n\t"
+        "cpi r20, 2\n\t"
+        "brne 30f\n\t"
+        "tst %[ds]\n\t"  // latched only under a RUNNING or INTERRUPTED drive
+        "brne 32f\n"
+        "33:\n\t"  // GT: released when t < v
+        "cp r18, r24\n\t"
+        "cpc r19, r25\n\t"
+        "brlt 6f\n"
+        // Not released: the nibble NOT_RELEASED, unlatched.
+        "7:\n\t"
+        "sbrc %[ce], 0\n\t"
+        "rjmp 71f\n\t"
+        "andi r21, 0xF0\n\t"
+        "ori r21, 5\n\t"
+        "rjmp 72f\n"
+        "71:\n\t"
+        "andi r21, 0x0F\n\t"
+        "ori r21, 0x50\n"
+        "72:\n\t"
+        "st Z, r21\n\t"
+        "cpse %[on], r1\n\t"
+        "rjmp 9f\n\t"
+        "inc %[ce]\n\t"
+        "adiw r28, 10\n\t"
+        "rjmp 1b\n"
+        // Released: latched.
+        "6:\n\t"
+        "ldi r22, 0x08\n\t"
+        "sbrc %[ce], 0\n\t"
+        "ldi r22, 0x80\n\t"
+        "or r21, r22\n\t"
+        "st Z, r21\n\t"
+        "rjmp 9f\n"
+        "90:\n\t"  // none
+        "mov %[ce], %[end]\n\t"
+        "rjmp 9f\n"
+        // TR (4), FL (5): v = 0. Codes 6-255 are bad: they read the sense,
+        // then never release.
+        "4:\n\t"
+        "cpi r24, 6\n\t"
+        "brsh 2b\n\t"
+        "mov r20, r24\n\t"
+        "ldi r24, 0\n\t"
+        "ldi r25, 0\n\t"
+        "mov r30, %[ce]\n\t"
+        "lsr r30\n\t"
+        "ldi r31, 0\n\t"
+        "add r30, %A[flags]\n\t"
+        "adc r31, %B[flags]\n\t"
+        "ld r21, Z\n\t"
+        "cpi r20, 4\n\t"
+        "breq 6b\n\t"
+        "rjmp 7b\n"
+        // LT (3); EQ (0), NE (1); bad.
+        "30:\n\t"
+        "cpi r20, 3\n\t"
+        "brne 34f\n\t"
+        "tst %[ds]\n\t"
+        "brne 32f\n"
+        "35:\n\t"  // LT: released when v < t
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "brlt 6b\n\t"
+        "rjmp 7b\n"
+        "34:\n\t"
+        "cpi r20, 2\n\t"
+        "brsh 7b\n\t"
+        "ldi r23, 1\n\t"  // EQ, NE: released when (v == t) differs from the code
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "breq 36f\n\t"
+        "clr r23\n"
+        "36:\n\t"
+        "cpse r23, r20\n\t"
+        "rjmp 6b\n\t"
+        "rjmp 7b\n"
+        // GT, LT under a RUNNING or INTERRUPTED drive: latched if the
+        // nibble says so; then the hysteresis h (unsigned, ID-wide) in
+        // r23:r22, the flexible one under an INTERRUPTED drive.
+        "32:\n\t"
+        "mov r23, r21\n\t"
+        "sbrc %[ce], 0\n\t"
+        "swap r23\n\t"
+        "sbrs r23, 3\n\t"
+        "rjmp 37f\n\t"
+        "ldd r22, Y+8\n\t"
+        "sbrc %[ds], 1\n\t"
+        "ldd r22, Y+9\n\t"
+        "clr r23\n\t"
+        "cpi r20, 3\n\t"
+        "breq 38f\n\t"
+        "sub r18, r22\n\t"  // GT: v > t - h; beyond the int16 range (so h > 0) every v passes
+        "sbc r19, r23\n\t"
+        "brvs 39f\n\t"
+        "rjmp 33b\n"
+        "38:\n\t"
+        "add r18, r22\n\t"  // LT: v < t + h
+        "adc r19, r23\n\t"
+        "brvs 39f\n\t"
+        "rjmp 35b\n"
+        "39:\n\t"
+        "rjmp 6b\n"
+        "37:\n\t"
+        "cpi r20, 3\n\t"
+        "breq 35b\n\t"
+        "rjmp 33b\n"
+        "9:\n\t"
+        "movw r26, r24"
+        : [ce] "+r"(ce), [rec] "+y"(rec), [v] "=&x"(v)
+        : [end] "r"(end), [flags] "r"(flags), [ds] "r"(ds), [on] "r"(on), [env] "r"(env),
+          [ctx] "n"(offsetof(Env, context)), [rs] "n"(offsetof(Env, readSense))
+        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r30", "r31", "memory");
+    if (!on || ce == end) return ce;
+    emitSense(Kind::CompetenceElement, ce, v);
+    if (rt_.ceLatched(ce)) return ce;  // released
+    ++ce;
+    ++rec;
+  }
+}
+#endif
+
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
   executed(Kind::Action, a, on);
-  const ActionRec<Id>* rec = plan_.action(a);
   uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
   const uint8_t bit = bitOf(a);
+  const bool checkForComplete = (bits & bit) != 0;
+  const ActionRec<Id>* rec = opaque(plan_.action(a));  // worked out here: AVR, in Z or Y, read with ldd (-7 cycles an action)
   const Status r = env_.executeAction(env_.context, rd<Mem>(rec->actionID),
-                                       static_cast<int16_t>(rd<Mem>(rec->actionValue)),
-                                       (bits & bit) != 0);
+                                       static_cast<int16_t>(rd<Mem>(rec->actionValue)), checkForComplete);
   bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
   finished(Kind::Action, a, r, on);
   return r;
