@@ -73,6 +73,11 @@ class Engine {
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
+  // The drives in order before the first of runtime priority 0 (quirk: it
+  // and the rest never run), counted by sortDrives: every change of a
+  // runtime priority marks the order dirty, so it is sorted before the
+  // cycle. The drive loop then does not test each drive's priority.
+  Id runnable_ = 0;
 
   // "No element": element counts stay below the largest ID.
   static constexpr Id kNone = kMax;
@@ -127,39 +132,41 @@ class Engine {
   // only for a GT or LT, after the sense is read.
   template <bool kDrive, class LatchOf>
   __attribute__((always_inline)) inline bool checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t& v);
-  Status execAction(Id a);
-  Id enterPattern(Id p);
-  Status leavePattern(Id p, Status r);
-  Id enterCompetence(Id c);
-  Status leaveCompetence(Id c, Status r);
+  // on: monitorOn_, held by the walk (AVR: in a register, not read from
+  // memory at each of its tests).
+  Status execAction(Id a, uint8_t on);
+  Id enterPattern(Id p, uint8_t on);
+  Status leavePattern(Id p, Status r, uint8_t on);
+  Id enterCompetence(Id c, uint8_t on);
+  Status leaveCompetence(Id c, Status r, uint8_t on);
   __attribute__((noinline)) Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
   // Counters and events. They compile to nothing when switched off. The
   // execution is counted before its event, as the 2016 planner counted it:
   // a monitor that reads the counters (the Robot World's log, WORLD §16.1)
   // sees this execution counted.
-  __attribute__((always_inline)) void executed(Kind k, Id i) {
+  __attribute__((always_inline)) void executed(Kind k, Id i, uint8_t on) {
 #if INSTINCT_COUNTERS
     bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
 #endif
-    emit(Event::Executed, k, i);
+    emit(Event::Executed, k, i, on);
   }
   // Counts a success, then emits the event for result r (SPEC §5 step 4).
-  __attribute__((always_inline)) void finished(Kind k, Id i, Status r) {
+  __attribute__((always_inline)) void finished(Kind k, Id i, Status r, uint8_t on) {
 #if INSTINCT_COUNTERS
     if (statusOf(r) == SUCCESS) bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
 #endif
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitResult(k, i, r);
+    if (on) emitResult(k, i, r);
 #else
-    (void)k, (void)i, (void)r;
+    (void)k, (void)i, (void)r, (void)on;
 #endif
   }
-  __attribute__((always_inline)) void emit(Event e, Kind k, Id i) {
+  __attribute__((always_inline)) void emit(Event e, Kind k, Id i, uint8_t on) {
 #if INSTINCT_MONITOR
-    if (monitorOn_) emitSlow(e, k, i, 0);
+    if (on) emitSlow(e, k, i, 0);
 #else
-    (void)e, (void)k, (void)i;
+    (void)e, (void)k, (void)i, (void)on;
 #endif
   }
   // After the releaser of drive or CE i: v is the value it read (0 for TR/FL).
@@ -218,8 +225,23 @@ class Engine {
     if (f == last) *f = static_cast<uint8_t>(*f & ~((end & 1) ? kLow : (kLow | kHigh)));
   }
   // The CE's releaser; a CE it does not release is marked NOT_RELEASED.
-  // Out of line: called from several places.
-  __attribute__((noinline)) bool releases(Id ce, const CERec<Id>* rec);
+  __attribute__((always_inline)) inline bool releases(Id ce, const CERec<Id>* rec);
+  // The first CE of [ce, end) that releases(), rec its record, or end; a CE
+  // of priority 0 ends the scan (quirk: it is never taken, so it is never a
+  // competence's `current` either: findNextCE finds none below the priority
+  // of a CE that ran). One call for a competence's whole entry scan: the
+  // registers it keeps across the sense callbacks are saved once, not once
+  // per CE (AVR, C++: R5 max -127 cycles). Tag<true>: hand-written AVR for
+  // 8-bit IDs and a plan in RAM.
+  __attribute__((noinline)) Id releasedCE(Id ce, Id end, const CERec<Id>* rec) {
+    return releasedCE(ce, end, rec, Tag<kAsm>());
+  }
+  template <class = void>
+  __attribute__((always_inline)) inline Id releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<false>);
+#if defined(__AVR__)
+  template <class = void>
+  __attribute__((always_inline)) inline Id releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>);
+#endif
 };
 
 template <class Id, class Mem>
@@ -260,6 +282,10 @@ void Engine<Id, Mem>::sortDrives() {
     }
     order[j] = d;
   }
+  // Sorted highest first: the drives of priority 0 are at the end.
+  Id k = n;
+  while (k && dr[order[k - 1]].runtimePriority == 0) --k;
+  runnable_ = k;
   rt_.orderDirty = 0;
 }
 
@@ -285,10 +311,9 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
   // max -42 cycles).
   DriveRt<Id>* const drives = rt_.drives;
   const uint8_t* const records = plan_.base[kindIndex(Kind::Drive)];
-  for (Id k = plan_.n(Kind::Drive); k; --k) {
+  for (Id k = runnable_; k; --k) {
     d = *order++;
     DriveRt<Id>& s = drives[d];
-    if (s.runtimePriority == 0) break;  // quirk: priority 0 never runs; the rest are 0 too
     const uint8_t flags = s.flags;
     status = static_cast<DriveStatus>(flags & rtbits::kDriveStatus);
     rec = reinterpret_cast<const DriveRec<Id>*>(records + View::scaled(d, sizeof(DriveRec<Id>)));
@@ -355,7 +380,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
 #else
   const uint8_t monitorOn = 0;
 #endif
-  uint8_t k = plan_.n(Kind::Drive);
+  uint8_t k = runnable_;
   uint8_t dr, flags;
   uintptr_t cv;  // the callback's context in, the value read out
   for (;;) {
@@ -365,22 +390,10 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "push r28\n\t"
         "push r29\n\t"
         "tst %[k]\n\t"
-        "brne 1f\n"
-        "80:\n\t"
-        "rjmp 8f\n"
-        // TR, FL: v = 0. Codes 6-255 are bad: they read the sense, then
-        // never release (one test for the common codes 0-3: R5 max -12).
-        "4:\n\t"
-        "cpi r24, 6\n\t"
-        "brsh 22f\n\t"
-        "cpi r24, 4\n\t"
-        "ldi r24, 0\n\t"
-        "ldi r25, 0\n\t"
-        "breq 41f\n\t"
-        "rjmp 7f\n"
-        "41:\n\t"
-        "rjmp 6f\n"
-        // Next drive: d, Z = s = drives + 6d, Y = records + 16d.
+        "breq 80f\n"
+        // Next drive: d, Z = s = drives + 6d, Y = records + 16d. The common
+        // path (a GT or LT not latched, not released) runs straight down to
+        // the loop's end; the rest is after the loop.
         "1:\n\t"
         "movw r30, %[order]\n\t"
         "ld %[d], Z+\n\t"
@@ -396,9 +409,6 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "adc r31, %B[drives]\n\t"
         "add r28, %A[records]\n\t"
         "adc r29, %B[records]\n\t"
-        "ldd r24, Z+3\n\t"  // runtimePriority 0: this and the rest never run
-        "tst r24\n\t"
-        "breq 80b\n\t"
         "ldd %[flags], Z+5\n\t"
         "sbrc %[flags], 3\n\t"  // kDriveHasInterval
         "rjmp 5f\n"
@@ -411,7 +421,7 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "std Z+5, r20\n\t"
         "ldd r24, Y+6\n\t"
         "cpi r24, 4\n\t"
-        "brsh 4b\n"
+        "brsh 4f\n"
         "22:\n\t"
         "ldd r22, Y+5\n\t"
         "ldi r23, 0\n\t"
@@ -422,66 +432,39 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
 #else
         "icall\n\t"
 #endif
-        // v in r25:r24, t in r19:r18, the comparator in r20.
+        // v in r25:r24, t in r19:r18, the comparator in r20. GT first, then
+        // LT; latched (the latch bit, then the status) off the common path.
+        "ldd r20, Y+6\n\t"
         "ldd r18, Y+7\n\t"
         "ldd r19, Y+8\n\t"
-        "ldd r20, Y+6\n\t"
         "cpi r20, 2\n\t"
-        "brsh 3f\n\t"
-        // EQ (0), NE (1): released when (v == t) differs from the code.
-        "ldi r21, 1\n\t"
-        "cp r24, r18\n\t"
-        "cpc r25, r19\n\t"
-        "breq 20f\n\t"
-        "clr r21\n"
-        "20:\n\t"
-        "cpse r21, r20\n\t"
-        "rjmp 6f\n\t"
-        "rjmp 7f\n"
-        // GT (2), LT (3); a bad code never releases. Latched (not NOT_RUNNING,
-        // latch bit set): the hysteresis in r27:r26, flexible if INTERRUPTED.
-        "3:\n\t"
-        "cpi r20, 4\n\t"
-        "brsh 7f\n\t"
-        "mov r21, %[flags]\n\t"
-        "andi r21, 3\n\t"
-        "breq 31f\n\t"
-        "sbrs %[flags], 2\n\t"
-        "rjmp 31f\n\t"
-        "ldd r26, Y+9\n\t"
-        "ldd r27, Y+10\n\t"
-        "cpi r21, 2\n\t"
-        "brne 32f\n\t"
-        "ldd r26, Y+11\n\t"
-        "ldd r27, Y+12\n"
-        "32:\n\t"
-        "cpi r20, 3\n\t"
-        "breq 34f\n\t"
-        "sub r18, r26\n\t"  // GT: v > t - h
-        "sbc r19, r27\n\t"
-        "brvc 33f\n\t"
-        "rjmp 35f\n"
-        "34:\n\t"
-        "add r18, r26\n\t"  // LT: v < t + h
-        "adc r19, r27\n\t"
-        "brvc 36f\n"
-        "35:\n\t"  // beyond the int16 range: passed by every value if h > 0
-        "cp r1, r26\n\t"
-        "cpc r1, r27\n\t"
-        "brlt 6f\n\t"
-        "rjmp 7f\n"
-        "31:\n\t"
-        "cpi r20, 3\n\t"
-        "breq 36f\n"
-        "33:\n\t"
+        "brne 30f\n\t"
+        "sbrc %[flags], 2\n\t"
+        "rjmp 32f\n"
+        "33:\n\t"  // GT: released when t < v
         "cp r18, r24\n\t"
         "cpc r19, r25\n\t"
-        "brlt 6f\n\t"
-        "rjmp 7f\n"
-        "36:\n\t"
-        "cp r24, r18\n\t"
-        "cpc r25, r19\n\t"
-        "brge 7f\n"
+        "brlt 6f\n"
+        // Not released (stored so above). Left with cv = v for a Sense event
+        // or for a RUNNING drive.
+        "7:\n\t"
+        "sbrc %[flags], 0\n\t"  // RUNNING (status 3 does not occur)
+        "rjmp 72f\n\t"
+        "tst %[monitorOn]\n\t"
+        "brne 72f\n"
+        "71:\n\t"
+        "dec %[k]\n\t"
+        "brne 1b\n"
+        "80:\n\t"
+        "rjmp 8f\n"
+        // TR, FL: v = 0. Codes 6-255 are bad: read the sense above.
+        "4:\n\t"
+        "cpi r24, 6\n\t"
+        "brsh 22b\n\t"
+        "cpi r24, 4\n\t"
+        "ldi r24, 0\n\t"
+        "ldi r25, 0\n\t"
+        "brne 7b\n"
         // Released: latched; cv = v, records = its record (Y).
         "6:\n\t"
         "ldi r20, 6\n\t"
@@ -496,17 +479,6 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "movw %[cv], r24\n\t"
         "movw %[records], r28\n\t"
         "rjmp 9f\n"
-        // Not released (stored so above). Left with cv = v for a Sense event
-        // or for a RUNNING drive.
-        "7:\n\t"
-        "sbrc %[flags], 0\n\t"  // RUNNING (status 3 does not occur)
-        "rjmp 72f\n\t"
-        "tst %[monitorOn]\n\t"
-        "brne 72f\n"
-        "71:\n\t"
-        "dec %[k]\n\t"
-        "breq 8f\n\t"
-        "rjmp 1b\n"
         "72:\n\t"
         "dec %[k]\n\t"
         "movw %[cv], r24\n\t"
@@ -514,6 +486,66 @@ bool Engine<Id, Mem>::releasedDrive(Id& d, DriveStatus& status, const DriveRec<I
         "ori r20, 0x80\n\t"  // kStopped
         "mov %[flags], r20\n\t"
         "rjmp 9f\n"
+        // LT (3); EQ (0), NE (1); codes 6-255 are bad: they read the sense,
+        // then never release.
+        "30:\n\t"
+        "cpi r20, 3\n\t"
+        "brne 34f\n\t"
+        "sbrc %[flags], 2\n\t"
+        "rjmp 32f\n"
+        "35:\n\t"  // LT: released when v < t
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "brlt 6b\n\t"
+        "rjmp 7b\n"
+        "34:\n\t"
+        "cpi r20, 2\n\t"
+        "brsh 7b\n\t"
+        // EQ, NE: released when (v == t) differs from the code.
+        "ldi r21, 1\n\t"
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "breq 36f\n\t"
+        "clr r21\n"
+        "36:\n\t"
+        "cpse r21, r20\n\t"
+        "rjmp 6b\n\t"
+        "rjmp 7b\n"
+        // GT, LT with the latch bit: latched unless NOT_RUNNING; then the
+        // hysteresis in r27:r26, flexible if INTERRUPTED.
+        "32:\n\t"
+        "mov r21, %[flags]\n\t"
+        "andi r21, 3\n\t"
+        "brne 37f\n\t"
+        "cpi r20, 3\n\t"
+        "breq 35b\n\t"
+        "rjmp 33b\n"
+        "37:\n\t"
+        "ldd r26, Y+9\n\t"
+        "ldd r27, Y+10\n\t"
+        "cpi r21, 2\n\t"
+        "brne 38f\n\t"
+        "ldd r26, Y+11\n\t"
+        "ldd r27, Y+12\n"
+        "38:\n\t"
+        "cpi r20, 3\n\t"
+        "breq 39f\n\t"
+        "sub r18, r26\n\t"  // GT: v > t - h
+        "sbc r19, r27\n\t"
+        "brvs 31f\n\t"
+        "rjmp 33b\n"
+        "39:\n\t"
+        "add r18, r26\n\t"  // LT: v < t + h
+        "adc r19, r27\n\t"
+        "brvs 31f\n\t"
+        "rjmp 35b\n"
+        "31:\n\t"  // beyond the int16 range: passed by every value if h > 0
+        "cp r1, r26\n\t"
+        "cpc r1, r27\n\t"
+        "brge 311f\n\t"
+        "rjmp 6b\n"
+        "311:\n\t"
+        "rjmp 7b\n"
         // The interval gate, skipped for a RUNNING drive; Z = s. The counter
         // is reloaded when it passes, even if the releaser then fails; closed,
         // the drive is not RUNNING and reads no sense: no event.
@@ -577,7 +609,8 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
       f = static_cast<uint8_t>((f & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Interrupted));
     }
   }
-  executed(Kind::Drive, d);
+  const uint8_t on = monitorOn_;
+  executed(Kind::Drive, d, on);
   PathBuf<Id, kAsm> buf;
   Id* const path = buf.at();
   PathDepth depth = 0;
@@ -586,26 +619,26 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
   for (;;) {
     const Id nA = plan_.n(Kind::Action);
     if (h < nA) {
-      r = execAction(h);
+      r = execAction(h, on);
       break;
     }
     const Id j = static_cast<Id>(h - nA);
     const Id nP = plan_.n(Kind::ActionPattern);
     if (j < nP) {
-      const Id e = enterPattern(j);
+      const Id e = enterPattern(j, on);
       if (e == kNone) {
         r = ERROR;
         break;
       }
-      executed(Kind::ActionPatternElement, e);
+      executed(Kind::ActionPatternElement, e, on);
       h = static_cast<Id>(rd<Mem>(plan_.ape(e)->child));
     } else {
-      const Id ce = enterCompetence(static_cast<Id>(j - nP));
+      const Id ce = enterCompetence(static_cast<Id>(j - nP), on);
       if (ce == kNone) {
         r = FAIL;
         break;
       }
-      executed(Kind::CompetenceElement, ce);
+      executed(Kind::CompetenceElement, ce, on);
       h = static_cast<Id>(rd<Mem>(plan_.ce(ce)->child));
     }
     path[depth++] = j;
@@ -613,9 +646,9 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
   while (depth) {
     const Id j = path[--depth];
     const Id nP = plan_.n(Kind::ActionPattern);
-    r = j < nP ? leavePattern(j, r) : leaveCompetence(static_cast<Id>(j - nP), r);
+    r = j < nP ? leavePattern(j, r, on) : leaveCompetence(static_cast<Id>(j - nP), r, on);
   }
-  finished(Kind::Drive, d, r);
+  finished(Kind::Drive, d, r, on);
   DriveRt<Id>& s = rt_.drives[d];
   if (statusOf(r) == IN_PROGRESS) {
     s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Running));
@@ -719,13 +752,14 @@ bool Engine<Id, Mem>::checkReleaser(const uint8_t* rel, LatchOf latchOf, int16_t
 template <class Id, class Mem>
 bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
   const uint8_t* const rel = rec->senseID.b;  // rec: plan_.ce(ce), which the callers have at hand
-  // The latch is worked out before the sense is read (nothing the callback
-  // can do changes it), and the flags byte again after it: across the
-  // callback only rel, ce and latch stay live.
-  uint8_t latch = 0;
-  if (driveStatus_ != DriveStatus::NotRunning && (rt_.ceNibble(ce) & rtbits::kCELatched))
-    latch = driveStatus_ == DriveStatus::Interrupted ? 2 : 1;
-  const auto latchOf = [&]() __attribute__((always_inline)) { return latch; };
+  // The latch is worked out after the sense is read, and only for a GT or
+  // LT (nothing the callback can do changes it): across the callback only
+  // rel and ce stay live.
+  const auto latchOf = [&]() __attribute__((always_inline)) {
+    return static_cast<uint8_t>(driveStatus_ == DriveStatus::NotRunning || !(rt_.ceNibble(ce) & rtbits::kCELatched) ? 0
+                                : driveStatus_ == DriveStatus::Interrupted                                     ? 2
+                                                                                                               : 1);
+  };
   int16_t v;
   const bool released = checkReleaser<false>(rel, latchOf, v);
   ce = opaque(ce);
@@ -741,39 +775,236 @@ bool Engine<Id, Mem>::releases(Id ce, const CERec<Id>* rec) {
 }
 
 template <class Id, class Mem>
-Status Engine<Id, Mem>::execAction(Id a) {
-  executed(Kind::Action, a);
-  const ActionRec<Id>* rec = plan_.action(a);
+template <class>
+Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<false>) {
+  for (; ce < end; ++ce, ++rec) {
+    if (rd<Mem>(rec->priority) == 0) break;
+    if (releases(ce, rec)) return ce;
+  }
+  return end;
+}
+
+#if defined(__AVR__)
+// The loop above in AVR assembly, for 8-bit IDs and a plan in RAM (a CE
+// read: about 100 cycles of avr-gcc's, 60 here). Across the sense callback
+// it keeps the record in Y and its operands in r2-r17, which the function
+// saves once for the scan (the asm clobbers every call-clobbered register,
+// so the compiler puts nothing there that the callback would lose). With
+// the monitor on it leaves the loop after each CE it reads, for the C++ to
+// emit the Sense event.
+template <class Id, class Mem>
+template <class>
+Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>) {
+  static_assert(sizeof(CERec<Id>) == 10, "the offsets below");
+  static_assert(static_cast<uint8_t>(DriveStatus::NotRunning) == 0 &&
+                    static_cast<uint8_t>(DriveStatus::Interrupted) == 2 &&
+                    static_cast<uint8_t>(CEState::NotReleased) == 5 && rtbits::kCELatched == 8,
+                "the state tests below");
+  static_assert(CMP_EQ == 0 && CMP_NE == 1 && CMP_GT == 2 && CMP_LT == 3 && CMP_TR == 4 && CMP_FL == 5,
+                "the comparator dispatch below");
+  uint8_t* const flags = rt_.ceFlags;
+  const uint8_t ds = static_cast<uint8_t>(driveStatus_);
+  const Env* const env = &env_;
+#if INSTINCT_MONITOR
+  const uint8_t on = monitorOn_;
+#else
+  const uint8_t on = 0;
+#endif
+  for (;;) {
+    // Out: ce, the CE released or end; with the monitor on, the first CE it
+    // read (released or not), or end. v: the value that CE's releaser read.
+    int16_t v;
+    __asm__ volatile(
+        // Next CE: ce, Y = its record. A priority 0 ends the scan.
+        "1:\n\t"
+        "cp %[ce], %[end]\n\t"
+        "brsh 90f\n\t"
+        "ldd r24, Y+2\n\t"
+        "tst r24\n\t"
+        "breq 90f\n\t"
+        "ldd r24, Y+5\n\t"  // TR, FL read no sense
+        "cpi r24, 4\n\t"
+        "brsh 4f\n"
+        "2:\n\t"
+        "ldd r22, Y+4\n\t"
+        "ldi r23, 0\n\t"
+        "movw r30, %[env]\n\t"
+        "ldd r24, Z+%[ctx]\n\t"
+        "ldd r25, Z+%[ctx]+1\n\t"
+        "ldd r0, Z+%[rs]\n\t"
+        "ldd r31, Z+%[rs]+1\n\t"
+        "mov r30, r0\n\t"
+#if defined(__AVR_HAVE_EIJMP_EICALL__)
+        "eicall\n\t"
+#else
+        "icall\n\t"
+#endif
+        // v in r25:r24, t in r19:r18, the comparator in r20, ce's flags
+        // byte in r21 (Z its address).
+        "ldd r20, Y+5\n\t"
+        "ldd r18, Y+6\n\t"
+        "ldd r19, Y+7\n\t"
+        "mov r30, %[ce]\n\t"
+        "lsr r30\n\t"
+        "ldi r31, 0\n\t"
+        "add r30, %A[flags]\n\t"
+        "adc r31, %B[flags]\n\t"
+        "ld r21, Z\n\t"
+        "cpi r20, 2\n\t"
+        "brne 30f\n\t"
+        "tst %[ds]\n\t"  // latched only under a RUNNING or INTERRUPTED drive
+        "brne 32f\n"
+        "33:\n\t"  // GT: released when t < v
+        "cp r18, r24\n\t"
+        "cpc r19, r25\n\t"
+        "brlt 6f\n"
+        // Not released: the nibble NOT_RELEASED, unlatched.
+        "7:\n\t"
+        "sbrc %[ce], 0\n\t"
+        "rjmp 71f\n\t"
+        "andi r21, 0xF0\n\t"
+        "ori r21, 5\n\t"
+        "rjmp 72f\n"
+        "71:\n\t"
+        "andi r21, 0x0F\n\t"
+        "ori r21, 0x50\n"
+        "72:\n\t"
+        "st Z, r21\n\t"
+        "cpse %[on], r1\n\t"
+        "rjmp 9f\n\t"
+        "inc %[ce]\n\t"
+        "adiw r28, 10\n\t"
+        "rjmp 1b\n"
+        // Released: latched.
+        "6:\n\t"
+        "ldi r22, 0x08\n\t"
+        "sbrc %[ce], 0\n\t"
+        "ldi r22, 0x80\n\t"
+        "or r21, r22\n\t"
+        "st Z, r21\n\t"
+        "rjmp 9f\n"
+        "90:\n\t"  // none
+        "mov %[ce], %[end]\n\t"
+        "rjmp 9f\n"
+        // TR (4), FL (5): v = 0. Codes 6-255 are bad: they read the sense,
+        // then never release.
+        "4:\n\t"
+        "cpi r24, 6\n\t"
+        "brsh 2b\n\t"
+        "mov r20, r24\n\t"
+        "ldi r24, 0\n\t"
+        "ldi r25, 0\n\t"
+        "mov r30, %[ce]\n\t"
+        "lsr r30\n\t"
+        "ldi r31, 0\n\t"
+        "add r30, %A[flags]\n\t"
+        "adc r31, %B[flags]\n\t"
+        "ld r21, Z\n\t"
+        "cpi r20, 4\n\t"
+        "breq 6b\n\t"
+        "rjmp 7b\n"
+        // LT (3); EQ (0), NE (1); bad.
+        "30:\n\t"
+        "cpi r20, 3\n\t"
+        "brne 34f\n\t"
+        "tst %[ds]\n\t"
+        "brne 32f\n"
+        "35:\n\t"  // LT: released when v < t
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "brlt 6b\n\t"
+        "rjmp 7b\n"
+        "34:\n\t"
+        "cpi r20, 2\n\t"
+        "brsh 7b\n\t"
+        "ldi r23, 1\n\t"  // EQ, NE: released when (v == t) differs from the code
+        "cp r24, r18\n\t"
+        "cpc r25, r19\n\t"
+        "breq 36f\n\t"
+        "clr r23\n"
+        "36:\n\t"
+        "cpse r23, r20\n\t"
+        "rjmp 6b\n\t"
+        "rjmp 7b\n"
+        // GT, LT under a RUNNING or INTERRUPTED drive: latched if the
+        // nibble says so; then the hysteresis h (unsigned, ID-wide) in
+        // r23:r22, the flexible one under an INTERRUPTED drive.
+        "32:\n\t"
+        "mov r23, r21\n\t"
+        "sbrc %[ce], 0\n\t"
+        "swap r23\n\t"
+        "sbrs r23, 3\n\t"
+        "rjmp 37f\n\t"
+        "ldd r22, Y+8\n\t"
+        "sbrc %[ds], 1\n\t"
+        "ldd r22, Y+9\n\t"
+        "clr r23\n\t"
+        "cpi r20, 3\n\t"
+        "breq 38f\n\t"
+        "sub r18, r22\n\t"  // GT: v > t - h; beyond the int16 range (so h > 0) every v passes
+        "sbc r19, r23\n\t"
+        "brvs 39f\n\t"
+        "rjmp 33b\n"
+        "38:\n\t"
+        "add r18, r22\n\t"  // LT: v < t + h
+        "adc r19, r23\n\t"
+        "brvs 39f\n\t"
+        "rjmp 35b\n"
+        "39:\n\t"
+        "rjmp 6b\n"
+        "37:\n\t"
+        "cpi r20, 3\n\t"
+        "breq 35b\n\t"
+        "rjmp 33b\n"
+        "9:\n\t"
+        "movw r26, r24"
+        : [ce] "+r"(ce), [rec] "+y"(rec), [v] "=&x"(v)
+        : [end] "r"(end), [flags] "r"(flags), [ds] "r"(ds), [on] "r"(on), [env] "r"(env),
+          [ctx] "n"(offsetof(Env, context)), [rs] "n"(offsetof(Env, readSense))
+        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r30", "r31", "memory");
+    if (!on || ce == end) return ce;
+    emitSense(Kind::CompetenceElement, ce, v);
+    if (rt_.ceLatched(ce)) return ce;  // released
+    ++ce;
+    ++rec;
+  }
+}
+#endif
+
+template <class Id, class Mem>
+Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
+  executed(Kind::Action, a, on);
   uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
   const uint8_t bit = bitOf(a);
+  const bool checkForComplete = (bits & bit) != 0;
+  const ActionRec<Id>* rec = opaque(plan_.action(a));  // worked out here: AVR, in Z or Y, read with ldd (-7 cycles an action)
   const Status r = env_.executeAction(env_.context, rd<Mem>(rec->actionID),
-                                       static_cast<int16_t>(rd<Mem>(rec->actionValue)),
-                                       (bits & bit) != 0);
+                                       static_cast<int16_t>(rd<Mem>(rec->actionValue)), checkForComplete);
   bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
-  finished(Kind::Action, a, r);
+  finished(Kind::Action, a, r, on);
   return r;
 }
 
 // A pattern's element for this cycle (SPEC §8), or kNone after reporting
 // ERROR. APE states are implicit: those before `current` in the run succeeded.
 template <class Id, class Mem>
-Id Engine<Id, Mem>::enterPattern(Id p) {
-  executed(Kind::ActionPattern, p);
+Id Engine<Id, Mem>::enterPattern(Id p, uint8_t on) {
+  executed(Kind::ActionPattern, p, on);
   const Id current = rt_.patternCurrent[p];
   if (current) return static_cast<Id>(current - 1);
   const Id e = plan_.firstAPE(p);
   if (e >= plan_.endAPE(p) || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
-    finished(Kind::ActionPattern, p, ERROR);
+    finished(Kind::ActionPattern, p, ERROR, on);
     return kNone;
   }
   return e;
 }
 
 template <class Id, class Mem>
-Status Engine<Id, Mem>::leavePattern(Id p, Status r) {
+Status Engine<Id, Mem>::leavePattern(Id p, Status r, uint8_t on) {
   Id& current = rt_.patternCurrent[p];
   const Id e = current ? static_cast<Id>(current - 1) : plan_.firstAPE(p);
-  finished(Kind::ActionPatternElement, e, r);
+  finished(Kind::ActionPatternElement, e, r, on);
   switch (statusOf(r)) {
     case SUCCESS: {
       const Id next = static_cast<Id>(e + 1);
@@ -788,7 +1019,7 @@ Status Engine<Id, Mem>::leavePattern(Id p, Status r) {
     case IN_PROGRESS: current = static_cast<Id>(e + 1); break;
     default: current = 0; break;
   }
-  finished(Kind::ActionPattern, p, r);
+  finished(Kind::ActionPattern, p, r, on);
   return r;
 }
 
@@ -821,8 +1052,8 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
 // The CE a competence runs this cycle (SPEC §7), made its `current`; or
 // kNone after reporting FAIL and clearing the competence.
 template <class Id, class Mem>
-Id Engine<Id, Mem>::enterCompetence(Id c) {
-  executed(Kind::Competence, c);
+Id Engine<Id, Mem>::enterCompetence(Id c, uint8_t on) {
+  executed(Kind::Competence, c, on);
   const Id first = plan_.firstCE(c);
   const Id end = plan_.endCE(c);
   Id& current = rt_.competenceCurrent[c];
@@ -831,14 +1062,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     // Entry: highest released CE, trying groups from the top. SPEC §7 sets
     // every CE to NOT_TESTED first; they already are, as every way of
     // clearing `current` clears them too.
-    const CERec<Id>* rec = plan_.ce(first);
-    for (Id i = first; i < end; ++i, ++rec) {
-      if (rd<Mem>(rec->priority) == 0) break;  // quirk: priority 0 is never taken
-      if (releases(i, rec)) {
-        ce = i;
-        break;
-      }
-    }
+    ce = releasedCE(first, end, plan_.ce(first));
   } else {
     // Resume (Drive Execution Optimisation): keep the focus on `current`.
     ce = static_cast<Id>(current - 1);
@@ -857,7 +1081,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
       // A running pattern below: the CE is not re-checked (SPEC §8).
       const Id j = static_cast<Id>(h - plan_.n(Kind::Action));
       const bool reflex = h >= plan_.n(Kind::Action) && j < plan_.n(Kind::ActionPattern) && rt_.patternCurrent[j] != 0;
-      if (reflex || releases(ce, crec)) break;
+      if (reflex || releasedCE(ce, static_cast<Id>(ce + 1), crec) == ce) break;
       // AND: the focus is lost. OR: a sibling of its group may take it.
       if (!isOr(c)) {
         ce = end;
@@ -868,7 +1092,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
     }
   }
   if (ce == end) {
-    finished(Kind::Competence, c, FAIL);
+    finished(Kind::Competence, c, FAIL, on);
     current = 0;
     clearCompetence(first, end);
     return kNone;
@@ -879,7 +1103,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c) {
 
 // The CE's result (retries, SPEC §5), then the competence's (SPEC §7).
 template <class Id, class Mem>
-Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
+Status Engine<Id, Mem>::leaveCompetence(Id c, Status r, uint8_t on) {
   Id& current = rt_.competenceCurrent[c];
   const Id ce = static_cast<Id>(current - 1);
   const CERec<Id>* rec = plan_.ce(ce);
@@ -895,12 +1119,12 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
       retryCount = 0;
     }
   }
-  finished(Kind::CompetenceElement, ce, r);
+  finished(Kind::CompetenceElement, ce, r, on);
   if (statusOf(r) == IN_PROGRESS) {
     // The common case under a running drive: `current` already names ce, and
     // nothing else of the competence is needed.
     setCEStateInline(ce, CEState::InProgress);  // inline here: R5 max -22 cycles
-    finished(Kind::Competence, c, r);
+    finished(Kind::Competence, c, r, on);
     return r;
   }
   const Id first = plan_.firstCE(c);
@@ -926,7 +1150,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r) {
       }
     }
   }
-  finished(Kind::Competence, c, r);
+  finished(Kind::Competence, c, r, on);
   if (statusOf(r) != IN_PROGRESS) {
     current = 0;
     clearCompetence(first, end);
