@@ -61,6 +61,16 @@ class Engine {
     rt_.orderDirty = 1;
   }
 
+ private:
+  // The drives in order before the first of runtime priority 0 (quirk: it
+  // and the rest never run), counted by sortDrives: every change of a
+  // runtime priority marks the order dirty, so it is sorted before the
+  // cycle. The drive loop then does not test each drive's priority. Held
+  // ahead of the plan so the fields between plan_.count and the planner's
+  // cap_ stay within the load assembly's 63-byte displacements.
+  Id runnable_ = 0;
+
+ public:
   // The plan and runtime the engine runs, held here rather than pointed at:
   // on AVR every access is then one displacement from `this`. The planners
   // set them up.
@@ -73,11 +83,6 @@ class Engine {
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
-  // The drives in order before the first of runtime priority 0 (quirk: it
-  // and the rest never run), counted by sortDrives: every change of a
-  // runtime priority marks the order dirty, so it is sorted before the
-  // cycle. The drive loop then does not test each drive's priority.
-  Id runnable_ = 0;
 
   // "No element": element counts stay below the largest ID.
   static constexpr Id kNone = kMax;
