@@ -35,6 +35,15 @@ struct Monitor {
 
 template <class Id, class Mem = RamMem>
 class Engine {
+ private:
+  // The drives in order before the first of runtime priority 0 (quirk: it
+  // and the rest never run), counted by sortDrives: every change of a
+  // runtime priority marks the order dirty, so it is sorted before the
+  // cycle. The drive loop then does not test each drive's priority. First,
+  // before the plan view: the command interpreter's assembly reaches the
+  // fields from plan_.count to the planner's cap_ with 6-bit displacements.
+  Id runnable_ = 0;
+
  public:
   using Traits = IdTraits<Id>;
   using View = PlanView<Id, Mem>;
@@ -73,11 +82,6 @@ class Engine {
   // Context of the drive whose subtree is executing in this cycle.
   DriveStatus driveStatus_ = DriveStatus::NotRunning;
   uint8_t monitorOn_ = 0;
-  // The drives in order before the first of runtime priority 0 (quirk: it
-  // and the rest never run), counted by sortDrives: every change of a
-  // runtime priority marks the order dirty, so it is sorted before the
-  // cycle. The drive loop then does not test each drive's priority.
-  Id runnable_ = 0;
 
   // "No element": element counts stay below the largest ID.
   static constexpr Id kNone = kMax;
@@ -110,6 +114,18 @@ class Engine {
 #else
   static constexpr bool kAsm = false;
 #endif
+  // sortDrives' test of the drives in place, in AVR assembly for 8-bit IDs
+  // and a plan in RAM (-7 cycles a drive, about -30 a sort on R5): o, the last drive
+  // checked, moves over those in place after it, prev and prevP with it;
+  // it stops before one out of place, or at the end with left 0. The C++
+  // loop, which makes the same test, is the reference.
+  template <class = void>
+  __attribute__((always_inline)) inline void inPlace(Id*&, Id&, Id&, Id&, const DriveRt<Id>*, Tag<false>) {}
+#if defined(__AVR__)
+  template <class = void>
+  __attribute__((always_inline)) inline void inPlace(Id*& o, Id& left, Id& prev, Id& prevP, const DriveRt<Id>* dr,
+                                                     Tag<true>);
+#endif
   // Member templates, so that an explicit instantiation of Engine (as in
   // firmware/avr/core.cpp) emits no out-of-line copy of them (AVR: the core
   // library's text -1.4 KB).
@@ -141,20 +157,43 @@ class Engine {
   Status leaveCompetence(Id c, Status r, uint8_t on);
   __attribute__((noinline)) Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
+  // ++ on a 16-bit counter: bump16, or with the AVR assembly (8-bit IDs,
+  // a plan in RAM) the low byte's inc setting Z, so that a brne passes the
+  // high byte over (7 cycles where bump16 takes 8); the memory operand tells
+  // the compiler which bytes change.
+  __attribute__((always_inline)) static void bump(uint8_t* p) { bump(p, Tag<kAsm>()); }
+  __attribute__((always_inline)) static void bump(uint8_t* p, Tag<false>) { bump16(p); }
+  __attribute__((always_inline)) static void bump(uint8_t* p, Tag<true>) {
+#if defined(__AVR__)
+    __asm__ volatile(
+        "ld __tmp_reg__, %a[p]\n\t"
+        "inc __tmp_reg__\n\t"
+        "st %a[p], __tmp_reg__\n\t"
+        "brne 1f\n\t"
+        "ldd __tmp_reg__, %a[p]+1\n\t"
+        "inc __tmp_reg__\n\t"
+        "std %a[p]+1, __tmp_reg__\n"
+        "1:"
+        : "+m"(*reinterpret_cast<uint16_t*>(p))
+        : [p] "b"(p));
+#else
+    bump16(p);
+#endif
+  }
   // Counters and events. They compile to nothing when switched off. The
   // execution is counted before its event, as the 2016 planner counted it:
   // a monitor that reads the counters (the Robot World's log, WORLD §16.1)
   // sees this execution counted.
   __attribute__((always_inline)) void executed(Kind k, Id i, uint8_t on) {
 #if INSTINCT_COUNTERS
-    bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
+    bump(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, executions));
 #endif
     emit(Event::Executed, k, i, on);
   }
   // Counts a success, then emits the event for result r (SPEC §5 step 4).
   __attribute__((always_inline)) void finished(Kind k, Id i, Status r, uint8_t on) {
 #if INSTINCT_COUNTERS
-    if (statusOf(r) == SUCCESS) bump16(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
+    if (statusOf(r) == SUCCESS) bump(reinterpret_cast<uint8_t*>(&rt_.counter(k, i)) + offsetof(ElementCounters, successes));
 #endif
 #if INSTINCT_MONITOR
     if (on) emitResult(k, i, r);
@@ -197,6 +236,17 @@ class Engine {
   }
 #endif
 
+  // The view's endCE and endAPE, with the test in the ID's width: element
+  // counts stay below kMax, so i + 1 does not wrap (AVR, 8-bit IDs: a byte
+  // compare, not a 16-bit one).
+  Id endCE(Id c) const {
+    const Id next = static_cast<Id>(c + 1);
+    return next < plan_.n(Kind::Competence) ? plan_.firstCE(next) : plan_.n(Kind::CompetenceElement);
+  }
+  Id endAPE(Id p) const {
+    const Id next = static_cast<Id>(p + 1);
+    return next < plan_.n(Kind::ActionPattern) ? plan_.firstAPE(next) : plan_.n(Kind::ActionPatternElement);
+  }
   CEState ceState(Id ce) const { return rt_.ceState(ce); }
   // Constant shifts only: a variable shift is a loop on AVR.
   // The compiler keeps setCEState out of line (a call, 18 cycles on AVR);
@@ -257,30 +307,34 @@ void Engine<Id, Mem>::sortDrives() {
   // The drive before i and its key are carried along: a drive already in
   // place costs one key read, not two (AVR: R5's six drives, ramped every
   // few cycles, 280 -> 150 cycles a sort).
-  Id* order = rt_.order;
+  Id* const order = rt_.order;
   const DriveRt<Id>* dr = rt_.drives;
   const Id n = plan_.n(Kind::Drive);
   Id prev = n ? order[0] : 0;
   Id prevP = n ? dr[prev].runtimePriority : 0;
-  for (Id i = 1; i < n; ++i) {
-    const Id d = order[i];
+  // Walked by pointer, the count down: no index kept beside it (AVR: -5
+  // cycles a drive in place).
+  Id* o = order;
+  for (Id left = n ? static_cast<Id>(n - 1) : 0; left; --left) {
+    inPlace(o, left, prev, prevP, dr, Tag<kAsm>());
+    if (!left) break;
+    const Id d = *++o;
     const Id p = dr[d].runtimePriority;
     if (prevP > p || (prevP == p && prev < d)) {
       prev = d;
       prevP = p;
       continue;
     }
-    // d goes before prev, which stays the drive before i + 1.
-    order[i] = prev;
-    Id j = static_cast<Id>(i - 1);
-    while (j > 0) {
-      const Id e = order[j - 1];
+    // d goes before prev, which stays the drive before the next.
+    *o = prev;
+    Id* j = o - 1;
+    while (j > order) {
+      const Id e = j[-1];
       const Id q = dr[e].runtimePriority;
       if (q > p || (q == p && e < d)) break;
-      order[j] = e;
-      --j;
+      *j-- = e;
     }
-    order[j] = d;
+    *j = d;
   }
   // Sorted highest first: the drives of priority 0 are at the end.
   Id k = n;
@@ -288,6 +342,44 @@ void Engine<Id, Mem>::sortDrives() {
   runnable_ = k;
   rt_.orderDirty = 0;
 }
+
+#if defined(__AVR__)
+template <class Id, class Mem>
+template <class>
+void Engine<Id, Mem>::inPlace(Id*& o, Id& left, Id& prev, Id& prevP, const DriveRt<Id>* dr, Tag<true>) {
+  static_assert(offsetof(DriveRt<Id>, runtimePriority) == 3 && sizeof(DriveRt<Id>) == 6, "the offsets below");
+  Id* x = o + 1;  // the next drive
+  // In place: p < prevP, or p == prevP and prev < d (d == prev cannot be).
+  __asm__ volatile(
+      "ldi r23, 6\n"
+      "1:\n\t"
+      "ld r24, X+\n\t"  // d
+      "mul r24, r23\n\t"
+      "movw r30, r0\n\t"
+      "add r30, %A[dr]\n\t"
+      "adc r31, %B[dr]\n\t"
+      "ldd r25, Z+3\n\t"  // p
+      "cp r25, %[prevP]\n\t"
+      "brlo 2f\n\t"
+      "brne 8f\n\t"
+      "cp r24, %[prev]\n\t"
+      "brlo 8f\n"
+      "2:\n\t"
+      "mov %[prev], r24\n\t"
+      "mov %[prevP], r25\n\t"
+      "dec %[left]\n\t"
+      "brne 1b\n\t"
+      "rjmp 9f\n"
+      "8:\n\t"
+      "sbiw r26, 1\n"  // back to d, out of place
+      "9:\n\t"
+      "clr r1"
+      : [x] "+x"(x), [left] "+r"(left), [prev] "+r"(prev), [prevP] "+r"(prevP)
+      : [dr] "r"(dr)
+      : "r0", "r23", "r24", "r25", "r30", "r31", "memory");
+  o = x - 1;
+}
+#endif
 
 template <class Id, class Mem>
 Status Engine<Id, Mem>::runPlan() {
@@ -973,7 +1065,13 @@ Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>) {
 
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
-  executed(Kind::Action, a, on);
+#if INSTINCT_COUNTERS
+  // The counters' address worked out once, kept across the callback for the
+  // success (AVR: -4 cycles an action that succeeds).
+  uint8_t* const counters = reinterpret_cast<uint8_t*>(&rt_.counter(Kind::Action, a));
+  bump(counters + offsetof(ElementCounters, executions));
+#endif
+  emit(Event::Executed, Kind::Action, a, on);
   uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
   const uint8_t bit = bitOf(a);
   const bool checkForComplete = (bits & bit) != 0;
@@ -981,7 +1079,13 @@ Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
   const Status r = env_.executeAction(env_.context, rd<Mem>(rec->actionID),
                                        static_cast<int16_t>(rd<Mem>(rec->actionValue)), checkForComplete);
   bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
-  finished(Kind::Action, a, r, on);
+  // finished(Kind::Action, a, r, on), the counters at hand.
+#if INSTINCT_COUNTERS
+  if (statusOf(r) == SUCCESS) bump(counters + offsetof(ElementCounters, successes));
+#endif
+#if INSTINCT_MONITOR
+  if (on) emitResult(Kind::Action, a, r);
+#endif
   return r;
 }
 
@@ -993,7 +1097,7 @@ Id Engine<Id, Mem>::enterPattern(Id p, uint8_t on) {
   const Id current = rt_.patternCurrent[p];
   if (current) return static_cast<Id>(current - 1);
   const Id e = plan_.firstAPE(p);
-  if (e >= plan_.endAPE(p) || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
+  if (e >= endAPE(p) || rd<Mem>(plan_.ape(e)->order) == kMax) {  // quirk: order MAX is never found
     finished(Kind::ActionPattern, p, ERROR, on);
     return kNone;
   }
@@ -1008,7 +1112,7 @@ Status Engine<Id, Mem>::leavePattern(Id p, Status r, uint8_t on) {
   switch (statusOf(r)) {
     case SUCCESS: {
       const Id next = static_cast<Id>(e + 1);
-      if (next < plan_.endAPE(p) && rd<Mem>(plan_.ape(next)->order) != kMax) {
+      if (next < endAPE(p) && rd<Mem>(plan_.ape(next)->order) != kMax) {
         current = static_cast<Id>(next + 1);
         r = withStatus(r, IN_PROGRESS);
       } else {
@@ -1055,7 +1159,7 @@ template <class Id, class Mem>
 Id Engine<Id, Mem>::enterCompetence(Id c, uint8_t on) {
   executed(Kind::Competence, c, on);
   const Id first = plan_.firstCE(c);
-  const Id end = plan_.endCE(c);
+  const Id end = endCE(c);
   Id& current = rt_.competenceCurrent[c];
   Id ce = end;
   if (!current) {
@@ -1072,9 +1176,20 @@ Id Engine<Id, Mem>::enterCompetence(Id c, uint8_t on) {
     const Id p = static_cast<Id>(rd<Mem>(rec->priority));
     Id i = ce;
     for (; i > first && rd<Mem>(rec[-1].priority) == p; --rec) --i;
-    for (; i < end && rd<Mem>(rec->priority) == p; ++i, ++rec)
-      if (ceState(i) == CEState::NotReleased)  // to NOT_TESTED (0), the latch kept: one AND
-        rt_.ceFlags[byteOfNibble(i)] &= static_cast<uint8_t>((i & 1) ? ~(rtbits::kCEState << 4) : ~rtbits::kCEState);
+    // NOT_RELEASED to NOT_TESTED (0), the latch kept. The flags' address in
+    // a local: a byte store may alias the member, which was loaded again
+    // after each (AVR: R5 max -20 cycles).
+    uint8_t* const flags = rt_.ceFlags;
+    constexpr uint8_t kNot = static_cast<uint8_t>(CEState::NotReleased);
+    for (; i < end && rd<Mem>(rec->priority) == p; ++i, ++rec) {
+      uint8_t* const f = flags + byteOfNibble(i);
+      const uint8_t x = *f;
+      if (i & 1) {
+        if ((x & (rtbits::kCEState << 4)) == (kNot << 4)) *f = static_cast<uint8_t>(x & ~(rtbits::kCEState << 4));
+      } else if ((x & rtbits::kCEState) == kNot) {
+        *f = static_cast<uint8_t>(x & ~rtbits::kCEState);
+      }
+    }
     for (;;) {
       const CERec<Id>* const crec = plan_.ce(ce);
       const Id h = static_cast<Id>(rd<Mem>(crec->child));
@@ -1128,7 +1243,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r, uint8_t on) {
     return r;
   }
   const Id first = plan_.firstCE(c);
-  const Id end = plan_.endCE(c);
+  const Id end = endCE(c);
   const bool orMode = isOr(c);
   const Id p = cePriority(ce);
   if (statusOf(r) == SUCCESS) {
