@@ -1135,14 +1135,19 @@ Status Engine<Id, Mem>::leavePattern(Id p, Status r, uint8_t on) {
 template <class Id, class Mem>
 Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const {
   Id found = end;
+  // No priority reaches a minimum past kMax (an OR's p + 1): then none is
+  // found. Below it the tests are in the ID's width (AVR, 8-bit IDs: byte
+  // compares in the loop, not 16-bit ones).
+  if (minPriority > kMax) return found;
+  const Id minP = static_cast<Id>(minPriority);
   Id foundPriority = 0;
   const CERec<Id>* rec = plan_.ce(end);  // walked down with i: no multiply per CE
   for (Id i = end; i > first;) {
     --i;
     --rec;
     const Id p = static_cast<Id>(rd<Mem>(rec->priority));
-    if (p < minPriority) continue;
-    if (p == kMax || (exact && p != minPriority)) break;
+    if (p < minP) continue;
+    if (p == kMax || (exact && p != minP)) break;
     if (found != end && p != foundPriority) break;
     const CEState st = ceState(i);
     if (st == CEState::NotTested || (notReleasedToo && st == CEState::NotReleased)) {
