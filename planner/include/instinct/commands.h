@@ -597,8 +597,8 @@ struct PlainLineAsm {
 #pragma GCC diagnostic ignored "-Winvalid-offsetof"
     using P = Planner<uint8_t>;
     // The displacements below (ldd, std, sbiw) reach 63 bytes.
-    static_assert(__builtin_offsetof(P, cap_) - __builtin_offsetof(P, engine_.plan_.count) < 64 &&
-                      __builtin_offsetof(P, engine_.plan_.count) - __builtin_offsetof(P, engine_.plan_.base) < 64 &&
+    static_assert(__builtin_offsetof(P, cap_) - __builtin_offsetof(P, engine_.plan_.count) <= 64 &&
+                      __builtin_offsetof(P, engine_.plan_.count) - __builtin_offsetof(P, engine_.plan_.base) < 63 &&
                       __builtin_offsetof(P, ids_.bits) + 32 - __builtin_offsetof(P, cap_) <= 64 &&
                       __builtin_offsetof(P, scratch_) + 2 - __builtin_offsetof(P, cap_) <= 64 &&
                       __builtin_offsetof(P, linked_) - __builtin_offsetof(P, cap_) < 64 &&
@@ -675,11 +675,11 @@ struct PlainLineAsm {
         "sbci r29, hi8(-(%[oCount]))\n\t"
         "add r28, r24\n\t"
         "adc r29, r1\n\t"
-        "ld r22, Y\n\t"
-        "ldd r0, Y + %[oCap] - %[oCount]\n\t"
+        "ld r22, Y+\n\t"  // Y+: a capacity 64 bytes on is in reach
+        "ldd r0, Y + %[oCap] - %[oCount] - 1\n\t"
         "cp r22, r0\n\t"
         "brsh 91b\n\t"
-        "sbiw r28, %[oCount] - %[oBase]\n\t"
+        "sbiw r28, %[oCount] - %[oBase] + 1\n\t"
         "add r28, r24\n\t"
         "adc r29, r1\n\t"
         "ld r0, Y+\n\t"
@@ -872,7 +872,8 @@ struct PlainLineAsm {
         "or r20, r21\n\t"
         "std Y + %[oBits] - %[oCap], r20\n\t"
         "movw r28, r30\n\t"
-        "sbiw r28, %[oCap] - %[oCount]\n\t"
+        "subi r28, lo8(%[oCap] - %[oCount])\n\t"
+        "sbci r29, hi8(%[oCap] - %[oCount])\n\t"
         "add r28, r24\n\t"
         "adc r29, r1\n\t"
         "ld r22, Y\n\t"
