@@ -439,7 +439,7 @@ class Planner {
     return g;
   }
   void fillLookup(Lookup& l) const {
-    for (uint16_t i = 0; i < l.size; ++i) l.element[i] = kNoEntry;
+    fillBytes(l.element, l.size, kNoEntry);
     detail::forEachElementId(engine_.plan_, [&](Id id, uint8_t g) __attribute__((always_inline)) { l.element[id] = g; });
   }
   __attribute__((noinline)) bool checkNow() {

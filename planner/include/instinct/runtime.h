@@ -46,6 +46,15 @@ static_assert(sizeof(ElementCounters) == 4, "counters");
 // Rounds a byte count up to a multiple of a (a power of two).
 constexpr size_t alignUp(size_t n, size_t a) { return (n + a - 1) & ~(a - 1); }
 
+// n bytes from p set to v, four a pass: on AVR some 4 cycles a byte, where
+// a loop of single stores to an end pointer took 7, and the counters' loop
+// by index 8 (R I and every check clear hundreds of bytes: R5 Plan6 load
+// 99,960 -> 96,079 cycles).
+__attribute__((noinline)) inline void fillBytes(uint8_t* p, size_t n, uint8_t v) {
+  for (uint8_t r = static_cast<uint8_t>(n & 3); r; --r) *p++ = v;
+  for (size_t q = n >> 2; q; --q, p += 4) p[0] = p[1] = p[2] = p[3] = v;
+}
+
 template <class Id>
 struct Runtime {
   using G = Wide<Id>;
@@ -125,12 +134,12 @@ struct Runtime {
     for (uint8_t k = 0; k < kKinds; ++k) kindCounters[k] = counters + base[k];
     // Zero from the start, so `D C` reads 0 before the first check.
     const size_t counterBytes = total(cap) * sizeof(ElementCounters);
-    for (size_t i = 0; i < counterBytes; ++i) buf[i] = 0;
+    fillBytes(buf, counterBytes, 0);
     buf += counterBytes;
 #endif
 #if INSTINCT_MONITOR
     monitorFlags = buf;
-    for (size_t i = 0, n = (total(cap) * 6 + 7) / 8; i < n; ++i) buf[i] = 0;
+    fillBytes(buf, (total(cap) * 6 + 7) / 8, 0);
     flaggedElements = 0;
 #endif
   }
@@ -138,8 +147,7 @@ struct Runtime {
   // Every linked value to its initial state (SPEC §2) for the plan's counts.
   template <class Mem>
   void reset(const PlanView<Id, Mem>& plan) {
-    uint8_t* p = reinterpret_cast<uint8_t*>(order);
-    for (size_t i = 0, n = linkedBytes(plan.count); i < n; ++i) p[i] = 0;
+    fillBytes(reinterpret_cast<uint8_t*>(order), linkedBytes(plan.count), 0);
     for (Id d = 0; d < plan.n(Kind::Drive); ++d) {
       drives[d].priority = drives[d].runtimePriority = static_cast<Id>(rd<Mem>(plan.drive(d)->priority));
       drives[d].flags = static_cast<uint8_t>((rd<Mem>(plan.drive(d)->interval) ? rtbits::kDriveHasInterval : 0) |
@@ -147,8 +155,11 @@ struct Runtime {
       order[d] = d;
     }
 #if INSTINCT_COUNTERS
-    for (uint8_t k = 0; k < kKinds; ++k)
-      for (Id i = 0; i < plan.count.n[k]; ++i) counters[base[k] + i] = ElementCounters{0, 0};
+    // Every kind's at once, from the first kind's to the last element's:
+    // the unused capacity between kinds holds 0s already (no element has
+    // counted there since R I cleared it).
+    fillBytes(reinterpret_cast<uint8_t*>(counters),
+              (static_cast<size_t>(base[kKinds - 1]) + plan.count.n[kKinds - 1]) * sizeof(ElementCounters), 0);
 #endif
     running = 0;
     orderDirty = 1;
