@@ -46,13 +46,13 @@ static_assert(sizeof(ElementCounters) == 4, "counters");
 // Rounds a byte count up to a multiple of a (a power of two).
 constexpr size_t alignUp(size_t n, size_t a) { return (n + a - 1) & ~(a - 1); }
 
-// n bytes from p set to v, four a pass: on AVR some 4 cycles a byte, where
+// n bytes from p set to v, eight a pass: on AVR some 3 cycles a byte, where
 // a loop of single stores to an end pointer took 7, and the counters' loop
 // by index 8 (R I and every check clear hundreds of bytes: R5 Plan6 load
-// 99,960 -> 96,079 cycles).
+// 99,960 -> 96,079 cycles four a pass, 94,632 -> 93,321 eight).
 __attribute__((noinline)) inline void fillBytes(uint8_t* p, size_t n, uint8_t v) {
-  for (uint8_t r = static_cast<uint8_t>(n & 3); r; --r) *p++ = v;
-  for (size_t q = n >> 2; q; --q, p += 4) p[0] = p[1] = p[2] = p[3] = v;
+  for (uint8_t r = static_cast<uint8_t>(n & 7); r; --r) *p++ = v;
+  for (size_t q = n >> 3; q; --q, p += 8) p[0] = p[1] = p[2] = p[3] = p[4] = p[5] = p[6] = p[7] = v;
 }
 
 template <class Id>
