@@ -572,6 +572,12 @@ class Planner {
   // cycles of resolve's loop on AVR, where one loop did both.
   void convert(const Lookup& lookup) {
     const Lookup l = lookup;
+    // Every reference resolved, so with 8-bit IDs each is below the table's
+    // size: read without elementOf's bound test (R5 Plan6 on AVR: -3
+    // cycles a reference).
+    auto found = [&](Id id) __attribute__((always_inline)) {
+      return IdsInUse<Id>::kKept ? static_cast<Elem>(l.element[id]) : elementOf(l, id);
+    };
     const Elem nA = engine_.plan_.n(Kind::Action);
     static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
                                                          kindIndex(Kind::ActionPatternElement)};
@@ -582,11 +588,11 @@ class Planner {
       const uint8_t stride = RecordSize<Id>::at(k);
       uint8_t* childAt = rec(k, 0) + sizeof(Id);
       for (Id i = 0; i < n; ++i, childAt += stride)
-        writeId<Id>(childAt, static_cast<uint16_t>(elementOf(l, readId<Id, RamMem>(childAt))));
+        writeId<Id>(childAt, static_cast<uint16_t>(found(readId<Id, RamMem>(childAt))));
       if (k == Kind::Drive) continue;
       uint8_t* parentAt = parentSlot(k, 0);
       for (Id i = 0; i < n; ++i, parentAt += sizeof(Id))
-        writeId<Id>(parentAt, static_cast<uint16_t>(elementOf(l, readId<Id, RamMem>(parentAt)) - nA));
+        writeId<Id>(parentAt, static_cast<uint16_t>(found(readId<Id, RamMem>(parentAt)) - nA));
     }
   }
 
