@@ -604,13 +604,15 @@ struct PlainLineAsm {
                       __builtin_offsetof(P, linked_) - __builtin_offsetof(P, cap_) < 64 &&
                       __builtin_offsetof(P, changed_) - __builtin_offsetof(P, cap_) < 64,
                   "the planner's fields the assembly reads and writes, as it reaches them");
-    uint8_t ok, id;
+    uint8_t id;
+    // The result in X's low byte, free once the text is read: in a register
+    // the assembly uses anyway, the compiler need not save one for it.
+    register uint8_t ok asm("r26");
     // Registers: X the text, Y the record, Z the table, r18 the characters
     // left, r19 the field's class, r20 the character, r22:r21 the value,
     // r23 10, r24 the kind, r25 the parent. 9x: not added.
     __asm__ volatile(
         "clt\n\t"  // T: the value has a sign
-        "ldi %[ok], 0\n\t"
         "rjmp 2f\n"
         "91:\n\t"  // the branches' way out
         "rjmp 90f\n"
@@ -910,15 +912,18 @@ struct PlainLineAsm {
         "36:\n\t"
         "ldi r20, 1\n\t"
         "std Z + %[oChanged] - %[oCap], r20\n\t"
-        "ldi %[ok], 1\n"
+        "ldi %[ok], 1\n\t"
+        "rjmp 89f\n"
         "90:\n\t"
+        "ldi %[ok], 0\n"
+        "89:\n\t"
         : [ok] "=&d"(ok), [id] "=&r"(id)
         : [t] "r"(&t), [line] "r"(line), [len] "r"(len), [tab] "i"(&kTable), [kBits] "i"(kBits),
           [oLinked] "i"(__builtin_offsetof(P, linked_)), [oChanged] "i"(__builtin_offsetof(P, changed_)),
           [oCount] "i"(__builtin_offsetof(P, engine_.plan_.count)), [oCap] "i"(__builtin_offsetof(P, cap_)),
           [oBase] "i"(__builtin_offsetof(P, engine_.plan_.base)), [oBits] "i"(__builtin_offsetof(P, ids_.bits)),
           [oScratch] "i"(__builtin_offsetof(P, scratch_))
-        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r28", "r29", "r30",
+        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r27", "r28", "r29", "r30",
           "r31", "memory");
 #pragma GCC diagnostic pop
     return ok;
