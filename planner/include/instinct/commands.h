@@ -597,20 +597,22 @@ struct PlainLineAsm {
 #pragma GCC diagnostic ignored "-Winvalid-offsetof"
     using P = Planner<uint8_t>;
     // The displacements below (ldd, std, sbiw) reach 63 bytes.
-    static_assert(__builtin_offsetof(P, cap_) - __builtin_offsetof(P, engine_.plan_.count) < 64 &&
-                      __builtin_offsetof(P, engine_.plan_.count) - __builtin_offsetof(P, engine_.plan_.base) < 64 &&
+    static_assert(__builtin_offsetof(P, cap_) - __builtin_offsetof(P, engine_.plan_.count) <= 64 &&
+                      __builtin_offsetof(P, engine_.plan_.count) - __builtin_offsetof(P, engine_.plan_.base) < 63 &&
                       __builtin_offsetof(P, ids_.bits) + 32 - __builtin_offsetof(P, cap_) <= 64 &&
                       __builtin_offsetof(P, scratch_) + 2 - __builtin_offsetof(P, cap_) <= 64 &&
                       __builtin_offsetof(P, linked_) - __builtin_offsetof(P, cap_) < 64 &&
                       __builtin_offsetof(P, changed_) - __builtin_offsetof(P, cap_) < 64,
                   "the planner's fields the assembly reads and writes, as it reaches them");
-    uint8_t ok, id;
+    uint8_t id;
+    // The result in X's low byte, free once the text is read: in a register
+    // the assembly uses anyway, the compiler need not save one for it.
+    register uint8_t ok asm("r26");
     // Registers: X the text, Y the record, Z the table, r18 the characters
     // left, r19 the field's class, r20 the character, r22:r21 the value,
     // r23 10, r24 the kind, r25 the parent. 9x: not added.
     __asm__ volatile(
         "clt\n\t"  // T: the value has a sign
-        "ldi %[ok], 0\n\t"
         "rjmp 2f\n"
         "91:\n\t"  // the branches' way out
         "rjmp 90f\n"
@@ -675,11 +677,11 @@ struct PlainLineAsm {
         "sbci r29, hi8(-(%[oCount]))\n\t"
         "add r28, r24\n\t"
         "adc r29, r1\n\t"
-        "ld r22, Y\n\t"
-        "ldd r0, Y + %[oCap] - %[oCount]\n\t"
+        "ld r22, Y+\n\t"  // Y+: a capacity 64 bytes on is in reach
+        "ldd r0, Y + %[oCap] - %[oCount] - 1\n\t"
         "cp r22, r0\n\t"
         "brsh 91b\n\t"
-        "sbiw r28, %[oCount] - %[oBase]\n\t"
+        "sbiw r28, %[oCount] - %[oBase] + 1\n\t"
         "add r28, r24\n\t"
         "adc r29, r1\n\t"
         "ld r0, Y+\n\t"
@@ -702,7 +704,17 @@ struct PlainLineAsm {
         "subi r20, '0'\n\t"
         "cpi r20, 10\n\t"
         "brsh 95f\n\t"
-        "mov r21, r20\n"
+        "mov r21, r20\n\t"
+        // The second digit: below 10, v * 10 + d fits a byte untested.
+        "subi r18, 1\n\t"
+        "brcs 14f\n\t"
+        "ld r20, X+\n\t"
+        "subi r20, '0'\n\t"
+        "cpi r20, 10\n\t"
+        "brsh 13f\n\t"
+        "mul r21, r23\n\t"
+        "mov r21, r0\n\t"
+        "add r21, r20\n"
         // Digits while the value is below 250: v * 10 + d in a byte.
         "12:\n\t"
         "subi r18, 1\n\t"
@@ -719,22 +731,23 @@ struct PlainLineAsm {
         "rjmp 12b\n"
         "13:\n\t"
         "cpi r20, 0xF0\n\t"  // ' ' - '0': the one blank after a field
-        "breq 16f\n"
-        "92:\n\t"
-        "rjmp 90f\n"
-        "94:\n\t"
-        "rjmp 30f\n"
-        "95:\n\t"
-        "rjmp 20f\n"
-        "14:\n\t"
-        "ldi r18, 0\n"
-        // A value below 256 in r21.
+        "brne 92f\n"
+        // A value below 256 in r21 (the blank falls through: a cycle a field).
         "16:\n\t"
         "brts 17f\n\t"
         "sbrs r19, 6\n\t"  // kByte
         "rjmp 40f\n\t"
         "st Y+, r21\n\t"
         "rjmp 10b\n"
+        "14:\n\t"
+        "ldi r18, 0\n\t"
+        "rjmp 16b\n"
+        "92:\n\t"
+        "rjmp 90f\n"
+        "94:\n\t"
+        "rjmp 30f\n"
+        "95:\n\t"
+        "rjmp 20f\n"
         "17:\n\t"  // -v: a signed field's two bytes
         "clt\n\t"
         "neg r21\n\t"
@@ -872,7 +885,8 @@ struct PlainLineAsm {
         "or r20, r21\n\t"
         "std Y + %[oBits] - %[oCap], r20\n\t"
         "movw r28, r30\n\t"
-        "sbiw r28, %[oCap] - %[oCount]\n\t"
+        "subi r28, lo8(%[oCap] - %[oCount])\n\t"
+        "sbci r29, hi8(%[oCap] - %[oCount])\n\t"
         "add r28, r24\n\t"
         "adc r29, r1\n\t"
         "ld r22, Y\n\t"
@@ -898,15 +912,18 @@ struct PlainLineAsm {
         "36:\n\t"
         "ldi r20, 1\n\t"
         "std Z + %[oChanged] - %[oCap], r20\n\t"
-        "ldi %[ok], 1\n"
+        "ldi %[ok], 1\n\t"
+        "rjmp 89f\n"
         "90:\n\t"
+        "ldi %[ok], 0\n"
+        "89:\n\t"
         : [ok] "=&d"(ok), [id] "=&r"(id)
         : [t] "r"(&t), [line] "r"(line), [len] "r"(len), [tab] "i"(&kTable), [kBits] "i"(kBits),
           [oLinked] "i"(__builtin_offsetof(P, linked_)), [oChanged] "i"(__builtin_offsetof(P, changed_)),
           [oCount] "i"(__builtin_offsetof(P, engine_.plan_.count)), [oCap] "i"(__builtin_offsetof(P, cap_)),
           [oBase] "i"(__builtin_offsetof(P, engine_.plan_.base)), [oBits] "i"(__builtin_offsetof(P, ids_.bits)),
           [oScratch] "i"(__builtin_offsetof(P, scratch_))
-        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r28", "r29", "r30",
+        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r27", "r28", "r29", "r30",
           "r31", "memory");
 #pragma GCC diagnostic pop
     return ok;
