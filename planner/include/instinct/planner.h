@@ -536,7 +536,12 @@ class Planner {
       // A CE's parent is a Competence, an APE's a Pattern.
       const Elem parentsFrom = static_cast<Elem>(k == Kind::CompetenceElement ? nA + engine_.plan_.n(Kind::ActionPattern) : nA);
       const Elem parentsTo = k == Kind::CompetenceElement ? handles : static_cast<Elem>(nA + engine_.plan_.n(Kind::ActionPattern));
-      for (Id i = 0; i < engine_.plan_.n(k); ++i, childAt += stride) {
+      // The count and the firsts held here: the problem sink's call might
+      // change them, as far as the compiler knows, so it read them again
+      // for every element (AVR).
+      const Id n = engine_.plan_.n(k);
+      uint8_t* const firsts = union_;
+      for (Id i = 0; i < n; ++i, childAt += stride) {
         const Id child = readId<Id, RamMem>(childAt);
         const Elem g = elementOf(l, child);
         if (g >= handles)
@@ -550,8 +555,8 @@ class Planner {
           problem(pg == kNoElement ? ProblemCode::MissingParent : ProblemCode::WrongParentKind, k, i, 2, parent);
           continue;
         }
-        const Elem node = static_cast<Elem>(pg - nA);
-        writeId<Id>(firstSlot(node), static_cast<uint16_t>(readId<Id, RamMem>(firstSlot(node)) + 1));
+        uint8_t* const f = firsts + static_cast<Elem>(pg - nA) * sizeof(Id);
+        writeId<Id>(f, static_cast<uint16_t>(readId<Id, RamMem>(f) + 1));
       }
     }
     // Empty competences, then empty patterns.
@@ -634,25 +639,30 @@ class Planner {
     }
     for (Wide<Id> j = to; j-- > from + 1;) writeId<Id>(firstSlot(j), readId<Id, RamMem>(firstSlot(j - 1)));
     if (to > from) writeId<Id>(firstSlot(from), 0);
-    // Each element's key, priority or order, in its parent slot, which the
-    // linked plan holds other state in.
+    // Each element's key in its parent slot, which the linked plan holds
+    // other state in: an APE's order, a CE's priority complemented, so both
+    // sort ascending, by one test in the inner loop (no kind test there).
     const Mover move(*this, k);
     const uint8_t* r = move.record(0) + 2 * sizeof(Id);
-    for (Id e = 0; e < n; ++e, r += move.size) writeId<Id>(slot(e), readId<Id, RamMem>(r));
-    auto key = [&](Id d) { return readId<Id, RamMem>(slot(readId<Id, RamMem>(at(d)))); };
-    // Within each run: by key, stably (insertion).
+    const Id flip = ces ? static_cast<Id>(~Id(0)) : Id(0);
+    for (Id e = 0; e < n; ++e, r += move.size) writeId<Id>(slot(e), static_cast<Id>(readId<Id, RamMem>(r) ^ flip));
+    // Within each run: by key, stably (insertion), walked by pointer: each
+    // place's address is not worked out again from its index.
     for (Wide<Id> j = from; j < to; ++j) {
-      const Id runFirst = readId<Id, RamMem>(firstSlot(j));
-      const Id end = j + 1 < to ? readId<Id, RamMem>(firstSlot(j + 1)) : n;
-      for (Id i = static_cast<Id>(runFirst + 1); i < end; ++i) {
-        const Id e = readId<Id, RamMem>(at(i)), ke = readId<Id, RamMem>(slot(e));
-        Id m = i;
-        for (; m > runFirst; --m) {
-          const Id kb = key(static_cast<Id>(m - 1));
-          if (ces ? ke <= kb : ke >= kb) break;
-          writeId<Id>(at(m), readId<Id, RamMem>(at(static_cast<Id>(m - 1))));
-        }
-        writeId<Id>(at(m), e);
+      uint8_t* const runFirst = at(readId<Id, RamMem>(firstSlot(j)));
+      uint8_t* const end = at(j + 1 < to ? readId<Id, RamMem>(firstSlot(j + 1)) : n);
+      for (uint8_t* i = runFirst + sizeof(Id); i < end; i += sizeof(Id)) {
+        const Id e = readId<Id, RamMem>(i), ke = readId<Id, RamMem>(slot(e));
+        // The hole e leaves moves down; tested at the loop's end, as i is
+        // past the run's first place.
+        uint8_t* h = i;
+        do {
+          const Id b = readId<Id, RamMem>(h - sizeof(Id));
+          if (ke >= readId<Id, RamMem>(slot(b))) break;
+          writeId<Id>(h, b);
+          h -= sizeof(Id);
+        } while (h > runFirst);
+        writeId<Id>(h, e);
       }
     }
     // Each record to its place: along each cycle of the order, place d
