@@ -532,7 +532,7 @@ class Planner {
       const bool isDrive = k == Kind::Drive;
       const uint8_t stride = RecordSize<Id>::at(k);
       uint8_t* childAt = rec(k, 0) + sizeof(Id);
-      uint8_t* parentAt = isDrive ? nullptr : parentSlot(k, 0);
+      uint8_t* const parentAt = isDrive ? nullptr : parentSlot(k, 0);
       // A CE's parent is a Competence, an APE's a Pattern.
       const Elem parentsFrom = static_cast<Elem>(k == Kind::CompetenceElement ? nA + engine_.plan_.n(Kind::ActionPattern) : nA);
       const Elem parentsTo = k == Kind::CompetenceElement ? handles : static_cast<Elem>(nA + engine_.plan_.n(Kind::ActionPattern));
@@ -547,9 +547,9 @@ class Planner {
         if (g >= handles)
           problem(g == kNoElement ? ProblemCode::MissingChild : ProblemCode::WrongChildKind, k, i, isDrive ? 2 : 3, child);
         if (isDrive) continue;
-        uint8_t* const at = parentAt;
-        parentAt += sizeof(Id);
-        const Id parent = readId<Id, RamMem>(at);
+        // By index from a base that does not change: a pointer advanced
+        // here was kept on the stack across the problem sink's call (AVR).
+        const Id parent = readId<Id, RamMem>(parentAt + static_cast<size_t>(i) * sizeof(Id));
         const Elem pg = elementOf(l, parent);
         if (pg < parentsFrom || pg >= parentsTo) {
           problem(pg == kNoElement ? ProblemCode::MissingParent : ProblemCode::WrongParentKind, k, i, 2, parent);
