@@ -1065,17 +1065,25 @@ Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>) {
 
 template <class Id, class Mem>
 Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
+  // With 8-bit IDs an action's counters and record are both 4 bytes: one
+  // scaled index serves both (AVR: one MUL, not two).
+  constexpr bool kSameSize = INSTINCT_COUNTERS && sizeof(ActionRec<Id>) == sizeof(ElementCounters);
+  const size_t off = kSameSize ? View::scaled(a, sizeof(ElementCounters)) : 0;
 #if INSTINCT_COUNTERS
   // The counters' address worked out once, kept across the callback for the
   // success (AVR: -4 cycles an action that succeeds).
-  uint8_t* const counters = reinterpret_cast<uint8_t*>(&rt_.counter(Kind::Action, a));
+  uint8_t* const counters = kSameSize ? reinterpret_cast<uint8_t*>(rt_.kindCounters[kindIndex(Kind::Action)]) + off
+                                      : reinterpret_cast<uint8_t*>(&rt_.counter(Kind::Action, a));
   bump(counters + offsetof(ElementCounters, executions));
 #endif
   emit(Event::Executed, Kind::Action, a, on);
   uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
   const uint8_t bit = bitOf(a);
   const bool checkForComplete = (bits & bit) != 0;
-  const ActionRec<Id>* rec = opaque(plan_.action(a));  // worked out here: AVR, in Z or Y, read with ldd (-7 cycles an action)
+  // Worked out here: AVR, in Z or Y, read with ldd (-7 cycles an action).
+  const ActionRec<Id>* rec =
+      opaque(kSameSize ? reinterpret_cast<const ActionRec<Id>*>(plan_.base[kindIndex(Kind::Action)] + off)
+                       : plan_.action(a));
   const Status r = env_.executeAction(env_.context, rd<Mem>(rec->actionID),
                                        static_cast<int16_t>(rd<Mem>(rec->actionValue)), checkForComplete);
   bits = static_cast<uint8_t>(statusOf(r) == IN_PROGRESS ? (bits | bit) : (bits & ~bit));
