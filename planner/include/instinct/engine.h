@@ -702,7 +702,13 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
     }
   }
   const uint8_t on = monitorOn_;
-  executed(Kind::Drive, d, on);
+#if INSTINCT_COUNTERS
+  // The drive's counters' address kept across the walk for its success
+  // (AVR: R5 median -2 cycles, flash -6 B).
+  uint8_t* const counters = reinterpret_cast<uint8_t*>(&rt_.counter(Kind::Drive, d));
+  bump(counters + offsetof(ElementCounters, executions));
+#endif
+  emit(Event::Executed, Kind::Drive, d, on);
   PathBuf<Id, kAsm> buf;
   Id* const path = buf.at();
   PathDepth depth = 0;
@@ -740,7 +746,12 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
     const Id nP = plan_.n(Kind::ActionPattern);
     r = j < nP ? leavePattern(j, r, on) : leaveCompetence(static_cast<Id>(j - nP), r, on);
   }
-  finished(Kind::Drive, d, r, on);
+#if INSTINCT_COUNTERS
+  if (statusOf(r) == SUCCESS) bump(counters + offsetof(ElementCounters, successes));
+#endif
+#if INSTINCT_MONITOR
+  if (on) emitResult(Kind::Drive, d, r);
+#endif
   DriveRt<Id>& s = rt_.drives[d];
   if (statusOf(r) == IN_PROGRESS) {
     s.flags = static_cast<uint8_t>((s.flags & ~rtbits::kDriveStatus) | static_cast<uint8_t>(DriveStatus::Running));
