@@ -1245,12 +1245,12 @@ template <class Id, class Mem>
 Status Engine<Id, Mem>::leaveCompetence(Id c, Status r, uint8_t on) {
   Id& current = rt_.competenceCurrent[c];
   const Id ce = static_cast<Id>(current - 1);
-  const CERec<Id>* rec = plan_.ce(ce);
   Id& retryCount = rt_.retry[ce];
   if (statusOf(r) == SUCCESS) {
     retryCount = 0;
   } else if (statusOf(r) == FAIL) {
-    const Id limit = static_cast<Id>(rd<Mem>(rec->retryLimit));
+    // The record only here, for the retry limit (AVR: R5 max -5 cycles).
+    const Id limit = static_cast<Id>(rd<Mem>(plan_.ce(ce)->retryLimit));
     if (limit > 0 && retryCount < limit) {
       ++retryCount;
       r = withStatus(r, IN_PROGRESS);
