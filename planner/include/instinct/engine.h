@@ -1065,7 +1065,10 @@ Id Engine<Id, Mem>::releasedCE(Id ce, Id end, const CERec<Id>* rec, Tag<true>) {
         : [end] "r"(end), [flags] "r"(flags), [ds] "r"(ds), [on] "r"(on), [env] "r"(env),
           [ctx] "n"(offsetof(Env, context)), [rs] "n"(offsetof(Env, readSense))
         : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r30", "r31", "memory");
-    if (!on || ce == end) return ce;
+    // end returned as end: one return register, not a callee-saved copy of
+    // ce (AVR: one push and pop less a call, R5 max -15 cycles).
+    if (!on) return ce;
+    if (ce == end) return end;
     emitSense(Kind::CompetenceElement, ce, v);
     if (rt_.ceLatched(ce)) return ce;  // released
     ++ce;
