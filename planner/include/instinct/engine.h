@@ -151,6 +151,24 @@ class Engine {
   // on: monitorOn_, held by the walk (AVR: in a register, not read from
   // memory at each of its tests).
   Status execAction(Id a, uint8_t on);
+  // execAction's callback and result, in AVR assembly for 8-bit IDs, a
+  // plan in RAM and the counters in: a, its counters and record in; the
+  // result out, its checkForComplete bit and successes counted. The C++ in
+  // execAction is the reference.
+#if defined(__AVR__) && INSTINCT_COUNTERS
+  static constexpr bool kAsmAction = kAsm;
+#else
+  static constexpr bool kAsmAction = false;
+#endif
+  template <class = void>
+  __attribute__((always_inline)) inline Status callAction(Id, uint8_t*, const ActionRec<Id>*, Tag<false>) {
+    return FAIL;
+  }
+#if defined(__AVR__)
+  template <class = void>
+  __attribute__((always_inline)) inline Status callAction(Id a, uint8_t* counters, const ActionRec<Id>* rec,
+                                                         Tag<true>);
+#endif
   Id enterPattern(Id p, uint8_t on);
   Status leavePattern(Id p, Status r, uint8_t on);
   Id enterCompetence(Id c, uint8_t on);
@@ -1091,6 +1109,16 @@ Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
   bump(counters + offsetof(ElementCounters, executions));
 #endif
   emit(Event::Executed, Kind::Action, a, on);
+#if INSTINCT_COUNTERS
+  if (kAsmAction) {
+    const Status r = callAction(a, counters, reinterpret_cast<const ActionRec<Id>*>(plan_.base[kindIndex(Kind::Action)] + off),
+                                Tag<kAsmAction>());
+#if INSTINCT_MONITOR
+    if (on) emitResult(Kind::Action, a, r);
+#endif
+    return r;
+  }
+#endif
   uint8_t& bits = rt_.checkForComplete[byteOfBit(a)];
   const uint8_t bit = bitOf(a);
   const bool checkForComplete = (bits & bit) != 0;
@@ -1110,6 +1138,93 @@ Status Engine<Id, Mem>::execAction(Id a, uint8_t on) {
 #endif
   return r;
 }
+
+#if defined(__AVR__)
+// What the result needs after the callback (the counters, the
+// checkForComplete byte and bit) is kept in r2-r15, which the callback saves;
+// the bit is worked out without the flash table (R5 median -1, max -6
+// cycles, flash -30 B).
+template <class Id, class Mem>
+template <class>
+Status Engine<Id, Mem>::callAction(Id a, uint8_t* counters, const ActionRec<Id>* rec, Tag<true>) {
+  static_assert(sizeof(ActionRec<Id>) == 4 && offsetof(ElementCounters, successes) == 2 && IN_PROGRESS == 2 &&
+                    SUCCESS == 1,
+                "the offsets and codes below");
+  const Env* env = &env_;  // in X, the record in Z: both spent
+  uint8_t* bits;
+  uint8_t bit;
+  Status r;
+  __asm__ volatile(
+      "ldd r22, Z+1\n\t"  // actionID
+      "ldi r23, 0\n\t"
+      "ldd r20, Z+2\n\t"  // actionValue
+      "ldd r21, Z+3\n\t"
+      "movw r30, r26\n\t"  // the Env
+      // The checkForComplete byte, bits + (a >> 3), and bit, 1 << (a & 7);
+      // r18 its value.
+      "mov r26, %[a]\n\t"
+      "lsr r26\n\t"
+      "lsr r26\n\t"
+      "lsr r26\n\t"
+      "ldi r27, 0\n\t"
+      "add r26, %A[cfb]\n\t"
+      "adc r27, %B[cfb]\n\t"
+      "movw %[bits], r26\n\t"
+      "ldi r25, 1\n\t"
+      "sbrc %[a], 1\n\t"
+      "ldi r25, 4\n\t"
+      "sbrc %[a], 0\n\t"
+      "lsl r25\n\t"
+      "sbrc %[a], 2\n\t"
+      "swap r25\n\t"
+      "mov %[bit], r25\n\t"
+      "ld r18, X\n\t"
+      "and r18, r25\n\t"
+      "breq 2f\n\t"
+      "ldi r18, 1\n"
+      "2:\n\t"
+      "ldd r24, Z+%[ctx]\n\t"
+      "ldd r25, Z+%[ctx]+1\n\t"
+      "ldd r0, Z+%[xa]\n\t"
+      "ldd r31, Z+%[xa]+1\n\t"
+      "mov r30, r0\n\t"
+#if defined(__AVR_HAVE_EIJMP_EICALL__)
+      "eicall\n\t"
+#else
+      "icall\n\t"
+#endif
+      // The bit set for IN_PROGRESS, else cleared; successes + 1 on SUCCESS.
+      "movw r26, %[bits]\n\t"
+      "ld r25, X\n\t"
+      "or r25, %[bit]\n\t"
+      "mov r23, r24\n\t"
+      "andi r23, 3\n\t"
+      "cpi r23, 2\n\t"
+      "breq 3f\n\t"
+      "eor r25, %[bit]\n"
+      "3:\n\t"
+      "st X, r25\n\t"
+      "cpi r23, 1\n\t"
+      "brne 4f\n\t"
+      "movw r26, %[cnt]\n\t"
+      "adiw r26, 2\n\t"
+      "ld r0, X\n\t"
+      "inc r0\n\t"
+      "st X+, r0\n\t"
+      "brne 4f\n\t"
+      "ld r0, X\n\t"
+      "inc r0\n\t"
+      "st X, r0\n"
+      "4:\n\t"
+      "mov %[r], r24"
+      : [bits] "=&l"(bits), [bit] "=&l"(bit), [z] "+z"(rec), [env] "+x"(env), [r] "=r"(r)
+      : [a] "r"(a), [cnt] "l"(counters), [cfb] "r"(rt_.checkForComplete), [ctx] "n"(offsetof(Env, context)),
+        [xa] "n"(offsetof(Env, executeAction))
+      : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "memory");
+  (void)bits, (void)bit, (void)rec, (void)env;
+  return r;
+}
+#endif
 
 // A pattern's element for this cycle (SPEC §8), or kNone after reporting
 // ERROR. APE states are implicit: those before `current` in the run succeeded.
