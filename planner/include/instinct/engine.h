@@ -172,7 +172,16 @@ class Engine {
   Id enterPattern(Id p, uint8_t on);
   Status leavePattern(Id p, Status r, uint8_t on);
   Id enterCompetence(Id c, uint8_t on);
-  Status leaveCompetence(Id c, Status r, uint8_t on);
+  // j: c's node index (patterns, then competences), which indexes the
+  // first-element table without adding the pattern count back (AVR: R5 max
+  // -9 cycles; in enterCompetence too it cost the median a cycle).
+  Status leaveCompetence(Id c, Id j, Status r, uint8_t on);
+  // [first, end) of competence c, node j.
+  Id firstOfNode(Id j) const { return plan_.nodeFirst(j); }
+  Id endCEOfNode(Id c, Id j) const {
+    return static_cast<Id>(c + 1) < plan_.n(Kind::Competence) ? plan_.nodeFirst(static_cast<Id>(j + 1))
+                                                              : plan_.n(Kind::CompetenceElement);
+  }
   __attribute__((noinline)) Id findNextCE(Id first, Id end, Wide<Id> minPriority, bool notReleasedToo, bool exact) const;
 
   // ++ on a 16-bit counter: bump16, or with the AVR assembly (8-bit IDs,
@@ -762,7 +771,7 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
   while (depth) {
     const Id j = path[--depth];
     const Id nP = plan_.n(Kind::ActionPattern);
-    r = j < nP ? leavePattern(j, r, on) : leaveCompetence(static_cast<Id>(j - nP), r, on);
+    r = j < nP ? leavePattern(j, r, on) : leaveCompetence(static_cast<Id>(j - nP), j, r, on);
   }
 #if INSTINCT_COUNTERS
   if (statusOf(r) == SUCCESS) bump(counters + offsetof(ElementCounters, successes));
@@ -1360,7 +1369,7 @@ Id Engine<Id, Mem>::enterCompetence(Id c, uint8_t on) {
 
 // The CE's result (retries, SPEC §5), then the competence's (SPEC §7).
 template <class Id, class Mem>
-Status Engine<Id, Mem>::leaveCompetence(Id c, Status r, uint8_t on) {
+Status Engine<Id, Mem>::leaveCompetence(Id c, Id j, Status r, uint8_t on) {
   Id& current = rt_.competenceCurrent[c];
   const Id ce = static_cast<Id>(current - 1);
   Id& retryCount = rt_.retry[ce];
@@ -1384,8 +1393,8 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Status r, uint8_t on) {
     finished(Kind::Competence, c, r, on);
     return r;
   }
-  const Id first = plan_.firstCE(c);
-  const Id end = endCE(c);
+  const Id first = firstOfNode(j);
+  const Id end = endCEOfNode(c, j);
   const bool orMode = isOr(c);
   const Id p = cePriority(ce);
   if (statusOf(r) == SUCCESS) {
