@@ -171,10 +171,10 @@ class Engine {
 #endif
   Id enterPattern(Id p, uint8_t on);
   Status leavePattern(Id p, Status r, uint8_t on);
-  Id enterCompetence(Id c, uint8_t on);
   // j: c's node index (patterns, then competences), which indexes the
   // first-element table without adding the pattern count back (AVR: R5 max
-  // -9 cycles; in enterCompetence too it cost the median a cycle).
+  // -17 cycles; enterCompetence's end found so too cost the median a cycle).
+  Id enterCompetence(Id c, Id j, uint8_t on);
   Status leaveCompetence(Id c, Id j, Status r, uint8_t on);
   // [first, end) of competence c, node j.
   Id firstOfNode(Id j) const { return plan_.nodeFirst(j); }
@@ -758,7 +758,7 @@ Status Engine<Id, Mem>::runDrive(Id d, DriveStatus status, const DriveRec<Id>* r
       executed(Kind::ActionPatternElement, e, on);
       h = static_cast<Id>(rd<Mem>(plan_.ape(e)->child));
     } else {
-      const Id ce = enterCompetence(static_cast<Id>(j - nP), on);
+      const Id ce = enterCompetence(static_cast<Id>(j - nP), j, on);
       if (ce == kNone) {
         r = FAIL;
         break;
@@ -1307,9 +1307,9 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
 // The CE a competence runs this cycle (SPEC §7), made its `current`; or
 // kNone after reporting FAIL and clearing the competence.
 template <class Id, class Mem>
-Id Engine<Id, Mem>::enterCompetence(Id c, uint8_t on) {
+Id Engine<Id, Mem>::enterCompetence(Id c, Id j, uint8_t on) {
   executed(Kind::Competence, c, on);
-  const Id first = plan_.firstCE(c);
+  const Id first = firstOfNode(j);
   const Id end = endCE(c);
   Id& current = rt_.competenceCurrent[c];
   Id ce = end;
