@@ -1311,7 +1311,9 @@ Id Engine<Id, Mem>::enterCompetence(Id c, Id j, uint8_t on) {
   executed(Kind::Competence, c, on);
   const Id first = firstOfNode(j);
   const Id end = endCE(c);
-  Id& current = rt_.competenceCurrent[c];
+  // competenceCurrent[c]: the competences' slots follow the patterns' in one
+  // array (Runtime::carveLinked), so node j's (AVR: R5 max -9 cycles).
+  Id& current = rt_.patternCurrent[j];
   Id ce = end;
   if (!current) {
     // Entry: highest released CE, trying groups from the top. SPEC §7 sets
