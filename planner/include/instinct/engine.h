@@ -1374,10 +1374,12 @@ template <class Id, class Mem>
 Status Engine<Id, Mem>::leaveCompetence(Id c, Id j, Status r, uint8_t on) {
   Id& current = rt_.competenceCurrent[c];
   const Id ce = static_cast<Id>(current - 1);
-  Id& retryCount = rt_.retry[ce];
+  // The retry count only for a success or a failure: IN_PROGRESS, the
+  // common result under a running drive, leaves it (AVR: R5 median -1 cycle).
   if (statusOf(r) == SUCCESS) {
-    retryCount = 0;
+    rt_.retry[ce] = 0;
   } else if (statusOf(r) == FAIL) {
+    Id& retryCount = rt_.retry[ce];
     // The record only here, for the retry limit (AVR: R5 max -5 cycles).
     const Id limit = static_cast<Id>(rd<Mem>(plan_.ce(ce)->retryLimit));
     if (limit > 0 && retryCount < limit) {
