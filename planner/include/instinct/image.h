@@ -195,7 +195,7 @@ class ImagePlanner {
 #endif
     engine_.plan_ = v;
     engine_.rt_ = rt;
-    engine_.rt_.reset(engine_.plan_);
+    engine_.rt_.reset(engine_.plan_, true);  // carvePersistent just cleared the counters
     planId_ = Mem::u16(image + 16);
     attached_ = true;
     return true;

@@ -237,6 +237,7 @@ class Planner {
     engine_.plan_.first = buf;
     scratch_ = buf + u - scratchBytes(cap);
     engine_.rt_.carvePersistent(cap, buf + u);
+    countersZero_ = true;
     buf += u + Runtime<Id>::persistentBytes(cap);
     for (uint8_t k = 0; k < kKinds; ++k) {
       engine_.plan_.base[k] = buf;
@@ -482,7 +483,10 @@ class Planner {
       unlink();
       return false;
     }
-    engine_.rt_.reset(engine_.plan_);
+    // A plan cycle runs only on a plan reset here, so until the first reset
+    // after R I the counters are as R I cleared them.
+    engine_.rt_.reset(engine_.plan_, countersZero_);
+    countersZero_ = false;
     wellFormed_ = true;
     return true;
   }
@@ -498,6 +502,7 @@ class Planner {
   bool linked_ = false;
   bool changed_ = true;
   bool wellFormed_ = false;
+  bool countersZero_ = false;  // no plan cycle since R I cleared the counters
 
   uint8_t* rec(Kind k, Id i) { return const_cast<uint8_t*>(engine_.plan_.record(k, i)); }
   uint8_t* parentSlot(Kind k, Id i) const {

@@ -145,8 +145,11 @@ struct Runtime {
   }
 
   // Every linked value to its initial state (SPEC §2) for the plan's counts.
+  // countersZero: no plan cycle ran since carvePersistent cleared the
+  // counters, so they are not cleared again (R5 Plan6 on AVR: 1.6k cycles
+  // of the load).
   template <class Mem>
-  void reset(const PlanView<Id, Mem>& plan) {
+  void reset(const PlanView<Id, Mem>& plan, bool countersZero) {
     fillBytes(reinterpret_cast<uint8_t*>(order), linkedBytes(plan.count), 0);
     for (Id d = 0; d < plan.n(Kind::Drive); ++d) {
       drives[d].priority = drives[d].runtimePriority = static_cast<Id>(rd<Mem>(plan.drive(d)->priority));
@@ -158,8 +161,11 @@ struct Runtime {
     // Every kind's at once, from the first kind's to the last element's:
     // the unused capacity between kinds holds 0s already (no element has
     // counted there since R I cleared it).
-    fillBytes(reinterpret_cast<uint8_t*>(counters),
-              (static_cast<size_t>(base[kKinds - 1]) + plan.count.n[kKinds - 1]) * sizeof(ElementCounters), 0);
+    if (!countersZero)
+      fillBytes(reinterpret_cast<uint8_t*>(counters),
+                (static_cast<size_t>(base[kKinds - 1]) + plan.count.n[kKinds - 1]) * sizeof(ElementCounters), 0);
+#else
+    (void)countersZero;
 #endif
     running = 0;
     orderDirty = 1;
