@@ -604,18 +604,19 @@ struct PlainLineAsm {
                       __builtin_offsetof(P, linked_) - __builtin_offsetof(P, cap_) < 64 &&
                       __builtin_offsetof(P, changed_) - __builtin_offsetof(P, cap_) < 64,
                   "the planner's fields the assembly reads and writes, as it reaches them");
-    uint8_t id;
-    // The result in X's low byte, free once the text is read: in a register
-    // the assembly uses anyway, the compiler need not save one for it.
-    register uint8_t ok asm("r26");
     // Registers: X the text, Y the record, Z the table, r18 the characters
     // left, r19 the field's class, r20 the character, r22:r21 the value,
-    // r23 10, r24 the kind, r25 the parent. 9x: not added.
-    __asm__ volatile(
+    // r23 10, r24 the kind, r25 the parent, r9 the ID. 9x: not added, out
+    // by a jump to notPlain (asm goto: no result to test after it).
+    __asm__ goto(
         "clt\n\t"  // T: the value has a sign
         "rjmp 2f\n"
+        "90:\n"
         "91:\n\t"  // the branches' way out
-        "rjmp 90f\n"
+        "rjmp %l[notPlain]\n"
+        "4:\n\t"  // no `PLAN `: the `A` already read
+        "subi r20, 'A'\n\t"
+        "rjmp 1f\n"
         "2:\n\t"
         "tst %B[len]\n\t"
         "brne 91b\n\t"
@@ -623,36 +624,30 @@ struct PlainLineAsm {
         "cpi r18, 4\n\t"
         "brlo 91b\n\t"
         "movw r26, %[line]\n\t"
-        // `PLAN ` and `A x `.
-        "ld r20, X\n\t"
+        // `PLAN ` and `A x `, compared as one number (subi, then sbci: Z
+        // stays set only while every byte matched), one branch at the end.
+        "ld r20, X+\n\t"
         "cpi r20, 'P'\n\t"
-        "brne 1f\n\t"
+        "brne 4b\n\t"
         "cpi r18, 9\n\t"
         "brlo 91b\n\t"
-        "adiw r26, 1\n\t"
+        "subi r18, 5\n\t"
         "ld r20, X+\n\t"
-        "cpi r20, 'L'\n\t"
-        "brne 91b\n\t"
+        "subi r20, 'L'\n\t"
         "ld r20, X+\n\t"
-        "cpi r20, 'A'\n\t"
-        "brne 91b\n\t"
+        "sbci r20, 'A'\n\t"
         "ld r20, X+\n\t"
-        "cpi r20, 'N'\n\t"
-        "brne 91b\n\t"
+        "sbci r20, 'N'\n\t"
         "ld r20, X+\n\t"
-        "cpi r20, ' '\n\t"
-        "brne 91b\n\t"
-        "subi r18, 5\n"
+        "sbci r20, ' '\n\t"
+        "ld r20, X+\n\t"
+        "sbci r20, 'A'\n"
         "1:\n\t"
         "ld r20, X+\n\t"
-        "cpi r20, 'A'\n\t"
-        "brne 91b\n\t"
-        "ld r20, X+\n\t"
-        "cpi r20, ' '\n\t"
-        "brne 91b\n\t"
+        "sbci r20, ' '\n\t"
         "ld r24, X+\n\t"
         "ld r20, X+\n\t"
-        "cpi r20, ' '\n\t"
+        "sbci r20, ' '\n\t"
         "brne 91b\n\t"
         "subi r18, 4\n\t"
         "subi r24, 'A'\n\t"
@@ -743,7 +738,7 @@ struct PlainLineAsm {
         "ldi r18, 0\n\t"
         "rjmp 16b\n"
         "92:\n\t"
-        "rjmp 90f\n"
+        "rjmp 90b\n"
         "94:\n\t"
         "rjmp 30f\n"
         "95:\n\t"
@@ -766,7 +761,7 @@ struct PlainLineAsm {
         "rjmp 93f\n\t"
         "tst r21\n\t"  // not 0
         "breq 93f\n\t"
-        "mov %[id], r21\n\t"
+        "mov r9, r21\n\t"
         "st Y+, r21\n\t"
         "rjmp 10b\n"
         "41:\n\t"
@@ -782,7 +777,7 @@ struct PlainLineAsm {
         "st Y+, r1\n\t"
         "rjmp 10b\n"
         "93:\n\t"
-        "rjmp 90f\n"
+        "rjmp 90b\n"
         // Digits from 250 on: v * 10 + d in r22:r21, while v < 6400 (no
         // overflow, as the C++ stops).
         "15:\n\t"
@@ -804,11 +799,11 @@ struct PlainLineAsm {
         "brsh 21f\n\t"
         "cpi r22, 25\n\t"
         "brlo 18b\n\t"
-        "rjmp 90f\n"
+        "rjmp 90b\n"
         "21:\n\t"
         "cpi r20, 0xF0\n\t"
         "breq 22f\n\t"
-        "rjmp 90f\n"
+        "rjmp 90b\n"
         "19:\n\t"
         "ldi r18, 0\n"
         "22:\n\t"
@@ -816,7 +811,7 @@ struct PlainLineAsm {
         "breq 16b\n\t"
         "brts 23f\n\t"
         "sbrs r19, 0\n\t"  // a byte: too large
-        "rjmp 90f\n\t"
+        "rjmp 90b\n\t"
         "sbrs r19, 1\n\t"
         "rjmp 24f\n\t"
         "cpi r22, 0x80\n\t"  // signed: at most 32767
@@ -836,13 +831,13 @@ struct PlainLineAsm {
         "sbci r22, 0xFF\n\t"
         "rjmp 24b\n"
         "96:\n\t"
-        "rjmp 90f\n"
+        "rjmp 90b\n"
         // Not a digit: a sign, in a signed field only, then a digit.
         "20:\n\t"
         "cpi r20, 0xFD\n\t"  // '-' - '0'
         "brne 96b\n\t"
         "sbrs r19, 1\n\t"
-        "rjmp 90f\n\t"
+        "rjmp 90b\n\t"
         "set\n\t"
         "subi r18, 1\n\t"
         "brcs 96b\n\t"
@@ -853,25 +848,27 @@ struct PlainLineAsm {
         "mov r21, r20\n\t"
         "rjmp 12b\n"
         // The end of the text: every field read? Then add it as addAt does.
+        "97:\n\t"  // the way out of the end's tests
+        "rjmp %l[notPlain]\n"
         "30:\n\t"
         "tst r19\n\t"
-        "brne 90f\n\t"
+        "brne 97b\n\t"
         "movw r30, %[t]\n\t"  // Z: the fields from cap_ to changed_, 47 bytes
         "subi r30, lo8(-(%[oCap]))\n\t"
         "sbci r31, hi8(-(%[oCap]))\n\t"
         "ldd r0, Z + %[oLinked] - %[oCap]\n\t"
         "tst r0\n\t"
-        "brne 90f\n\t"  // linked: addAt unlinks first
+        "brne 97b\n\t"  // linked: addAt unlinks first
         // The ID in use? Bit id & 7 (1, times 4, 2, 16 by its bits) of byte
         // id >> 3 of the bitmap.
         "ldi r21, 1\n\t"
-        "sbrc %[id], 1\n\t"
+        "sbrc r9, 1\n\t"
         "ldi r21, 4\n\t"
-        "sbrc %[id], 0\n\t"
+        "sbrc r9, 0\n\t"
         "lsl r21\n\t"
-        "sbrc %[id], 2\n\t"
+        "sbrc r9, 2\n\t"
         "swap r21\n\t"
-        "mov r20, %[id]\n\t"
+        "mov r20, r9\n\t"
         "lsr r20\n\t"
         "lsr r20\n\t"
         "lsr r20\n\t"
@@ -881,7 +878,7 @@ struct PlainLineAsm {
         "ldd r20, Y + %[oBits] - %[oCap]\n\t"
         "mov r0, r20\n\t"
         "and r0, r21\n\t"
-        "brne 90f\n\t"  // the ID is taken
+        "brne 97b\n\t"  // the ID is taken
         "or r20, r21\n\t"
         "std Y + %[oBits] - %[oCap], r20\n\t"
         "movw r28, r30\n\t"
@@ -912,21 +909,19 @@ struct PlainLineAsm {
         "36:\n\t"
         "ldi r20, 1\n\t"
         "std Z + %[oChanged] - %[oCap], r20\n\t"
-        "ldi %[ok], 1\n\t"
-        "rjmp 89f\n"
-        "90:\n\t"
-        "ldi %[ok], 0\n"
-        "89:\n\t"
-        : [ok] "=&d"(ok), [id] "=&r"(id)
+        :
         : [t] "r"(&t), [line] "r"(line), [len] "r"(len), [tab] "i"(&kTable), [kBits] "i"(kBits),
           [oLinked] "i"(__builtin_offsetof(P, linked_)), [oChanged] "i"(__builtin_offsetof(P, changed_)),
           [oCount] "i"(__builtin_offsetof(P, engine_.plan_.count)), [oCap] "i"(__builtin_offsetof(P, cap_)),
           [oBase] "i"(__builtin_offsetof(P, engine_.plan_.base)), [oBits] "i"(__builtin_offsetof(P, ids_.bits)),
           [oScratch] "i"(__builtin_offsetof(P, scratch_))
-        : "r0", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r27", "r28", "r29", "r30",
-          "r31", "memory");
+        : "r0", "r9", "r18", "r19", "r20", "r21", "r22", "r23", "r24", "r25", "r26", "r27", "r28", "r29",
+          "r30", "r31", "memory"
+        : notPlain);
 #pragma GCC diagnostic pop
-    return ok;
+    return true;
+  notPlain:
+    return false;
   }
 };
 
