@@ -128,8 +128,10 @@ Id peelPlan(const PlanView<Id, Mem>& v, Runtime<Id>& rt, const ProblemSink& repo
   for (Wide<Id> j = 0; j < nodes; ++j) level[j] = 0;
   // With `mark` 0: node j's level from its children, 0 while one is unknown.
   // With a mark: gives every unpeeled child that mark instead; returns
-  // whether any was newly marked.
-  auto visit = [&](Wide<Id> j, Id mark) -> Id {
+  // whether any was newly marked. Inline: its call, frame and saved
+  // registers cost some 100 cycles a node on AVR (R5 Plan6 load -1.6k
+  // cycles, +112 bytes of flash).
+  auto visit = [&](Wide<Id> j, Id mark) __attribute__((always_inline)) -> Id {
     const Kind k = v.childKindOfNode(j);
     Id deepest = 0;
     bool marked = false;
