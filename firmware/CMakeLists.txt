@@ -30,8 +30,10 @@ set(INSTINCT_FW_DEFINES_atmega328p "INSTINCT_COUNTERS=0" CACHE STRING
 # 8 KB target, so the hard budget was 16 KB and firmware.size prints the
 # distance to the target. -DINSTINCT_FW_CORE_BUDGET=8192 makes the target hard.
 # Raised to 17.5 KB when the plain-line loader (commands.h loadLine: R5 Plan6
-# text load 10.2 -> 8.6 ms) took the core alone to 17.2 KB.
-set(INSTINCT_FW_CORE_BUDGET 17920 CACHE STRING
+# text load 10.2 -> 8.6 ms) took the core alone to 17.2 KB; to 18 KB when
+# the check's fused link and group's hand-written record walk took the R5
+# text load under its 5 ms target (5.31 -> 4.98 ms) and the core to 17.7 KB.
+set(INSTINCT_FW_CORE_BUDGET 18432 CACHE STRING
     "Most bytes of text the core alone (core-<mcu>.a) may take; firmware.size fails above it")
 set(INSTINCT_FW_CORE_TARGET 8192 CACHE STRING
     "Bytes of text the core alone should take; firmware.size reports how far it is from it")

@@ -320,6 +320,54 @@ TEST(Wellformed_Empty, AnElementWithAWrongParentDoesNotFillIt) {
             (Problems{"EmptyCompetence C 2", "EmptyPattern AP 3", "WrongParentKind APE 4 field 2 ref 2"}));
 }
 
+// The fields of the element with ID id, as `D N` gives them.
+template <class Id>
+std::vector<uint16_t> fieldsOf(Rig<Id>& rig, Id id) {
+  Kind k = Kind::Action;
+  Id i = 0;
+  EXPECT_TRUE(rig.planner().find(id, k, i)) << id;
+  ElementFields e;
+  rig.planner().describe(k, i, e);
+  return std::vector<uint16_t>(e.f, e.f + e.n);
+}
+
+// The check turns references into handles as it checks them: refused at
+// the last reference, or at an empty pattern once every reference passed,
+// it leaves each as it was built, and the plan, completed, is well formed.
+template <class Id>
+void refusedLateKeepsReferences(bool emptyPattern) {
+  Rig<Id> rig;
+  rig.build({"R I 2 3 1 1 1 2", "A D 1 2 10 0 0 4 0 0 0 0 0 0", "A C 2 0", "A E 3 2 6 1 0 0 4 0 0 0", "A A 4 1 0",
+             "A A 5 2 0", "A P 6", "A L 7 6 4 1"});
+  if (emptyPattern) {
+    rig.build({"A L 8 6 5 2", "A P 9"});
+    EXPECT_EQ(rig.problems(), Problems{"EmptyPattern AP 9"});
+  } else {
+    rig.build({"A L 8 9 5 2"});
+    EXPECT_EQ(rig.problems(), Problems{"MissingParent APE 8 field 2 ref 9"});
+  }
+  const uint16_t parent8 = emptyPattern ? 6 : 9;
+  EXPECT_EQ(fieldsOf(rig, Id(1)), (std::vector<uint16_t>{1, 2, 10, 0, 0, 4, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(fieldsOf(rig, Id(3)), (std::vector<uint16_t>{3, 2, 6, 1, 0, 0, 4, 0, 0, 0}));
+  EXPECT_EQ(fieldsOf(rig, Id(7)), (std::vector<uint16_t>{7, 6, 4, 1}));
+  EXPECT_EQ(fieldsOf(rig, Id(8)), (std::vector<uint16_t>{8, parent8, 5, 2}));
+  ASSERT_TRUE(rig.add(emptyPattern ? "A L 10 9 4 1" : "A P 9"));
+  EXPECT_TRUE(rig.check());
+  EXPECT_TRUE(rig.reported().empty());
+  EXPECT_EQ(fieldsOf(rig, Id(8)), (std::vector<uint16_t>{8, parent8, 5, 2}));
+  EXPECT_NE(rig.planner().runPlan(), ERROR);
+}
+
+TEST(Wellformed_Refused, AtTheLastReferenceReferencesStayAsBuilt) {
+  refusedLateKeepsReferences<uint8_t>(false);
+  refusedLateKeepsReferences<uint16_t>(false);
+}
+
+TEST(Wellformed_Refused, AtAnEmptyPatternReferencesStayAsBuilt) {
+  refusedLateKeepsReferences<uint8_t>(true);
+  refusedLateKeepsReferences<uint16_t>(true);
+}
+
 TEST(Wellformed_Drive, PlanWithoutADrive) {
   Rig<uint8_t> rig;
   rig.build({"R I 0 0 0 0 0 1", "A A 1 1 0"});

@@ -177,6 +177,10 @@ inline uint16_t findSlot(const PlanView<Id, RamMem>& v, const uint16_t* slots, u
 }  // namespace detail
 
 namespace detail {
+// The kinds whose records hold a child reference, in the order the check
+// takes them.
+constexpr uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
+                                                  kindIndex(Kind::ActionPatternElement)};
 struct PlainLineAsm;  // loadLine's AVR assembly (commands.h): it adds a record as addAt does
 }  // namespace detail
 
@@ -462,8 +466,7 @@ class Planner {
         detail::fillSlots(engine_.plan_, reinterpret_cast<uint16_t*>(l.element), l.size);
       }
     }
-    if (!resolve(l)) return false;
-    convert(l);
+    if (!linkReferences(l, ByWidth<IdsInUse<Id>::kKept>())) return false;
     // The lookup's memory, which it is done with, for group's order: an
     // ID-wide entry per element of a kind (8-bit: a byte per ID in use;
     // 16-bit: 2 bytes a slot, 5 slots to 4 elements).
@@ -511,14 +514,33 @@ class Planner {
   }
   uint8_t* firstSlot(Wide<Id> node) { return union_ + node * sizeof(Id); }
 
+  // The references checked (SPEC §12) and turned into handles. With 8-bit
+  // IDs in one pass (link); at a problem it puts back what it turned, and
+  // resolve() reports every problem. With 16-bit IDs, where flash is
+  // short, resolve() checks them and convert() turns them after. By a tag,
+  // so that a planner holds the code of its own way only.
+  template <bool B>
+  struct ByWidth {};
+  bool linkReferences(const Lookup& l, ByWidth<true>) {
+    if (link(l)) return true;
+    resolve(l);
+    return false;
+  }
+  bool linkReferences(const Lookup& l, ByWidth<false>) {
+    if (!resolve(l)) return false;
+    convert(l);
+    return true;
+  }
+
   // SPEC §12 references: reports each problem and counts every node's
-  // children (in the node firsts); convert() then turns them into handles.
+  // children (in the node firsts); convert() then turns them into handles
+  // (16-bit IDs). With 8-bit IDs it runs on a plan link() found a problem in.
   bool resolve(const Lookup& lookup) {
     const Lookup l = lookup;  // a copy -Os keeps in registers, not read through the reference per lookup
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
       cfg_.problems(Problem{c, k, engine_.plan_.idOf(k, i), field, ref});
-      ok = false;
+      if (!IdsInUse<Id>::kKept) ok = false;  // 8-bit: link() found the problem
     };
     const Elem nodes = static_cast<Elem>(engine_.plan_.nodes());
     if (engine_.plan_.n(Kind::Drive) == 0) {
@@ -528,10 +550,8 @@ class Planner {
     for (Elem j = 0; j < nodes; ++j) writeId<Id>(firstSlot(j), 0);
     const Elem nA = engine_.plan_.n(Kind::Action);
     const Elem handles = static_cast<Elem>(nA + nodes);  // Actions, Patterns, Competences
-    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
-                                                         kindIndex(Kind::ActionPatternElement)};
     for (uint8_t w = 0; w < 3; ++w) {
-      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      const Kind k = static_cast<Kind>(flashByte(detail::kWithChild + w));
       // None of the kind: its base may be null, and null + 1 is undefined.
       if (engine_.plan_.n(k) == 0) continue;
       const bool isDrive = k == Kind::Drive;
@@ -577,8 +597,56 @@ class Planner {
     return ok;
   }
 
-  // On a plan resolve() passed: each child becomes its handle, each parent
-  // its node number. A pass of its own, with none of the checks: half the
+  // resolve()'s checks and the node firsts' child counts without a report,
+  // as each child becomes its handle and each parent its node number: a
+  // loop with no call, whose values stay in registers on AVR, where
+  // resolve's loop, around the problem sink's call, kept them on the stack
+  // (R5 Plan6: resolve and a pass to convert after it 7.8k -> 2.7k cycles).
+  // False at the first problem, every reference as it was (toIds).
+  bool link(const Lookup& lookup) {
+    const Lookup l = lookup;
+    const Elem nodes = static_cast<Elem>(engine_.plan_.nodes());
+    if (engine_.plan_.n(Kind::Drive) == 0) return false;
+    uint8_t* const firsts = union_;
+    for (Elem j = 0; j < nodes; ++j) writeId<Id>(firsts + j * sizeof(Id), 0);
+    const Elem nA = engine_.plan_.n(Kind::Action);
+    const Elem handles = static_cast<Elem>(nA + nodes);
+    uint8_t w = 0;
+    Id i = 0;
+    for (; w < 3; ++w) {
+      const Kind k = static_cast<Kind>(flashByte(detail::kWithChild + w));
+      const Id n = engine_.plan_.n(k);
+      if (n == 0) continue;  // its base may be null
+      const bool isDrive = k == Kind::Drive;
+      const uint8_t stride = RecordSize<Id>::at(k);
+      uint8_t* childAt = rec(k, 0) + sizeof(Id);
+      uint8_t* parentAt = isDrive ? nullptr : parentSlot(k, 0);
+      const Elem parentsFrom = static_cast<Elem>(k == Kind::CompetenceElement ? nA + engine_.plan_.n(Kind::ActionPattern) : nA);
+      const Elem parentsTo = k == Kind::CompetenceElement ? handles : static_cast<Elem>(nA + engine_.plan_.n(Kind::ActionPattern));
+      for (i = 0; i < n; ++i, childAt += stride) {
+        const Elem g = elementOf(l, readId<Id, RamMem>(childAt));
+        if (g >= handles) goto problem;
+        if (!isDrive) {
+          const Elem pg = elementOf(l, readId<Id, RamMem>(parentAt));
+          if (pg < parentsFrom || pg >= parentsTo) goto problem;
+          const Elem node = static_cast<Elem>(pg - nA);
+          writeId<Id>(parentAt, node);
+          parentAt += sizeof(Id);
+          uint8_t* const f = firsts + node * sizeof(Id);
+          writeId<Id>(f, static_cast<uint16_t>(readId<Id, RamMem>(f) + 1));
+        }
+        writeId<Id>(childAt, g);
+      }
+    }
+    for (Elem j = 0; j < nodes; ++j)
+      if (!readId<Id, RamMem>(firsts + j * sizeof(Id))) goto problem;  // an empty pattern or competence
+    return true;
+  problem:
+    toIds(w, i, true);
+    return false;
+  }
+  // 16-bit IDs, on a plan resolve() passed: each child becomes its handle,
+  // each parent its node number. A pass of its own, with none of the checks: half the
   // cycles of resolve's loop on AVR, where one loop did both.
   void convert(const Lookup& lookup) {
     const Lookup l = lookup;
@@ -589,10 +657,8 @@ class Planner {
       return IdsInUse<Id>::kKept ? static_cast<Elem>(l.element[id]) : elementOf(l, id);
     };
     const Elem nA = engine_.plan_.n(Kind::Action);
-    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
-                                                         kindIndex(Kind::ActionPatternElement)};
     for (uint8_t w = 0; w < 3; ++w) {
-      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
+      const Kind k = static_cast<Kind>(flashByte(detail::kWithChild + w));
       const Id n = engine_.plan_.n(k);
       if (n == 0) continue;  // its base may be null
       const uint8_t stride = RecordSize<Id>::at(k);
@@ -676,6 +742,11 @@ class Planner {
     // no stack for it.
     // The record at place j is found once, as the one the swap before took
     // from (AVR, R5 Plan6: with the firsts held, group 14.0k -> 13.5k cycles).
+#if defined(__AVR__) && INSTINCT_AVR_ASM
+    if (sizeof(Id) == 1 && !move.movesFlags()) {
+      placeByCycles(order, static_cast<uint8_t>(n), move.records, move.size);
+    } else
+#endif
     for (Id d = 0; d < n; ++d) {
       Id from = readId<Id, RamMem>(at(d));
       writeId<Id>(at(d), d);
@@ -696,6 +767,63 @@ class Planner {
       for (Id i = 0; i < n; ++i) cfg_.idIndex[engine_.plan_.idOf(k, i)] = i;
 #endif
   }
+#if defined(__AVR__) && INSTINCT_AVR_ASM
+  // group()'s walk along the order's cycles, for 8-bit IDs and no monitor
+  // flags to move with the records, by hand: the C++ above is the
+  // reference. There, the records' base and size were read from the
+  // stack on every swap (R5 Plan6: group -0.7k cycles).
+  static void placeByCycles(uint8_t* order, uint8_t n, uint8_t* records, uint8_t size) {
+    uint8_t d, from, left, a, b;
+    uint8_t* x;
+    uint8_t* z;
+    __asm__ volatile(
+        "clr %[d]\n"
+        "1:\tcp %[d], %[n]\n\t"
+        "brsh 9f\n\t"
+        "movw %A[z], %A[ord]\n\t"  // from = order[d]; order[d] = d
+        "add %A[z], %[d]\n\t"
+        "adc %B[z], __zero_reg__\n\t"
+        "ld %[from], Z\n\t"
+        "st Z, %[d]\n\t"
+        "cp %[from], %[d]\n\t"
+        "breq 8f\n\t"
+        "mul %[d], %[sz]\n\t"  // X: place d's record
+        "movw %A[x], r0\n\t"
+        "clr __zero_reg__\n\t"
+        "add %A[x], %A[rec]\n\t"
+        "adc %B[x], %B[rec]\n"
+        "2:\tmul %[from], %[sz]\n\t"  // Z: the record place j takes
+        "movw %A[z], r0\n\t"
+        "clr __zero_reg__\n\t"
+        "add %A[z], %A[rec]\n\t"
+        "adc %B[z], %B[rec]\n\t"
+        "mov %[left], %[sz]\n"
+        "3:\tld %[a], X\n\t"
+        "ld %[b], Z\n\t"
+        "st X+, %[b]\n\t"
+        "st Z+, %[a]\n\t"
+        "dec %[left]\n\t"
+        "brne 3b\n\t"
+        "movw %A[x], %A[z]\n\t"  // X: the record taken from, now place j's
+        "sub %A[x], %[sz]\n\t"
+        "sbc %B[x], __zero_reg__\n\t"
+        "movw %A[z], %A[ord]\n\t"  // j = from; from = order[j]; order[j] = j
+        "add %A[z], %[from]\n\t"
+        "adc %B[z], __zero_reg__\n\t"
+        "mov %[a], %[from]\n\t"
+        "ld %[from], Z\n\t"
+        "st Z, %[a]\n\t"
+        "cp %[from], %[d]\n\t"
+        "brne 2b\n"
+        "8:\tinc %[d]\n\t"
+        "rjmp 1b\n"
+        "9:\n"
+        : [d] "=&r"(d), [from] "=&r"(from), [left] "=&r"(left), [a] "=&r"(a), [b] "=&r"(b), [x] "=&x"(x),
+          [z] "=&z"(z)
+        : [ord] "r"(order), [rec] "r"(records), [n] "r"(n), [sz] "r"(size)
+        : "r0", "memory");
+  }
+#endif
   // Swaps two records of one kind and their monitor flags; the kind's
   // addresses and sizes are looked up once.
   struct Mover {
@@ -712,6 +840,13 @@ class Planner {
 #endif
     }
     uint8_t* record(Id i) const { return records + View::scaled(i, size); }
+    bool movesFlags() const {
+#if INSTINCT_MONITOR
+      return rt != nullptr;
+#else
+      return false;
+#endif
+    }
     // Records a and b, at x and y. Inline and apart from the flags: the
     // byte swap alone needs no saved registers, where one body for both
     // cost 60 cycles a swap on AVR.
@@ -741,20 +876,29 @@ class Planner {
 
   // Linked form -> build form.
   void unlink() {
-    static const uint8_t kWithChild[3] INSTINCT_FLASH = {kindIndex(Kind::Drive), kindIndex(Kind::CompetenceElement),
-                                                         kindIndex(Kind::ActionPatternElement)};
-    for (uint8_t w = 0; w < 3; ++w) {
-      const Kind k = static_cast<Kind>(flashByte(kWithChild + w));
-      for (Id i = 0; i < engine_.plan_.n(k); ++i) {
-        const Id h = engine_.plan_.childOf(k, i);
-        writeId<Id>(rec(k, i) + sizeof(Id), engine_.plan_.idOf(engine_.plan_.childKind(h), engine_.plan_.childIndex(h)));
-      }
-    }
+    toIds(3, 0, false);
     for (Wide<Id> j = 0; j < engine_.plan_.nodes(); ++j) {
       const Kind k = engine_.plan_.childKindOfNode(j);
       for (Id e = engine_.plan_.nodeFirst(j); e < engine_.plan_.nodeEnd(j); ++e) writeId<Id>(parentSlot(k, e), engine_.plan_.nodeId(j));
     }
     linked_ = false;
+  }
+  // Child handles back to IDs, for unlink() and a link() that failed: those
+  // of the kinds before kWithChild[w] and of the first upTo elements of
+  // that kind; with `parents` (link), the parents' node numbers too.
+  __attribute__((noinline)) void toIds(uint8_t w, Id upTo, bool parents) {
+    for (uint8_t x = 0; x <= w && x < 3; ++x) {
+      const Kind k = static_cast<Kind>(flashByte(detail::kWithChild + x));
+      const Id n = x < w ? engine_.plan_.n(k) : upTo;
+      for (Id i = 0; i < n; ++i) {
+        const Id h = engine_.plan_.childOf(k, i);
+        writeId<Id>(rec(k, i) + sizeof(Id), engine_.plan_.idOf(engine_.plan_.childKind(h), engine_.plan_.childIndex(h)));
+        if (parents && k != Kind::Drive) {
+          uint8_t* const p = parentSlot(k, i);
+          writeId<Id>(p, engine_.plan_.nodeId(readId<Id, RamMem>(p)));
+        }
+      }
+    }
   }
 };
 
