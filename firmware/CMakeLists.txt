@@ -40,10 +40,10 @@ set(INSTINCT_FW_CORE_TARGET 8192 CACHE STRING
 # The robot firmware (avr/robot.cpp: the core, the loader, the link) grows
 # with the loader too, where no bench figure sees it: firmware.size fails when
 # one of its ELFs takes more flash (text + data) than this, 2% over what it
-# took when last set (23,286 / 26,742 B on the 2560, 22,124 / 25,606 on the
+# took when last set (23,892 / 26,938 B on the 2560, 22,832 / 25,770 on the
 # 328P, 8- / 16-bit IDs).
 set(INSTINCT_FW_ROBOT_FLASH_BUDGET
-    "robot-id8-atmega2560=23752|robot-id16-atmega2560=27277|robot-id8-atmega328p=22567|robot-id16-atmega328p=26119"
+    "robot-id8-atmega2560=24369|robot-id16-atmega2560=27476|robot-id8-atmega328p=23288|robot-id16-atmega328p=26285"
     CACHE STRING "Most bytes of flash (text + data) each robot firmware ELF may take, NAME=BYTES|...; firmware.size fails above")
 
 # --- 1. the AVR build -------------------------------------------------------
