@@ -466,7 +466,8 @@ void computeTargets(Context& c) {
     }
     c.targets.push_back(t);
   }
-  add("load_ms", "text plan load", "≤ 5 ms", 5, at(core, "load_ms"), 1, " ms",
+  // Two decimals: one would print a load just under the limit as the limit.
+  add("load_ms", "text plan load", "≤ 5 ms", 5, at(core, "load_ms"), 2, " ms",
       "r5/Plan6 command lines through runCommand, then check(), at 16 MHz");
   add("flash_bytes", "core + command interpreter, flash", "≤ 6 KB (6,144 bytes)", 6144, at(core, "flash_bytes"), 0,
       " bytes", "bench-ram ELF minus the baseline ELF, ATmega2560, 8-bit IDs");
@@ -684,7 +685,7 @@ std::string markdown(Context& c, double seconds) {
     const std::string id = f.value("id", "");
     const auto it = now.find(id);
     const double v = it == now.end() ? kNaN : it->second;
-    std::string nowText = fmtNum(v, id == "load_ms" || id.rfind("host", 0) == 0 ? 1 : 0);
+    std::string nowText = fmtNum(v, id == "load_ms" ? 2 : id.rfind("host", 0) == 0 ? 1 : 0);
     if (id == "host_ns_per_cycle_60k") nowText += " (65k elements, worst case)";
     b.row({f.value("figure", ""), f.value("text", ""), nowText, fmtNum(v / f.value("value", kNaN), 2)});
   }
