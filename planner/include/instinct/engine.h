@@ -176,8 +176,7 @@ class Engine {
   // -17 cycles; enterCompetence's end found so too cost the median a cycle).
   Id enterCompetence(Id c, Id j, uint8_t on);
   Status leaveCompetence(Id c, Id j, Status r, uint8_t on);
-  // [first, end) of competence c, node j.
-  Id firstOfNode(Id j) const { return plan_.nodeFirst(j); }
+  // The end of competence c's CEs, node j (its first: plan_.nodeFirst(j)).
   Id endCEOfNode(Id c, Id j) const {
     return static_cast<Id>(c + 1) < plan_.n(Kind::Competence) ? plan_.nodeFirst(static_cast<Id>(j + 1))
                                                               : plan_.n(Kind::CompetenceElement);
@@ -1309,7 +1308,7 @@ Id Engine<Id, Mem>::findNextCE(Id first, Id end, Wide<Id> minPriority, bool notR
 template <class Id, class Mem>
 Id Engine<Id, Mem>::enterCompetence(Id c, Id j, uint8_t on) {
   executed(Kind::Competence, c, on);
-  const Id first = firstOfNode(j);
+  const Id first = plan_.nodeFirst(j);
   const Id end = endCE(c);
   // competenceCurrent[c]: the competences' slots follow the patterns' in one
   // array (Runtime::carveLinked), so node j's (AVR: R5 max -9 cycles).
@@ -1397,7 +1396,7 @@ Status Engine<Id, Mem>::leaveCompetence(Id c, Id j, Status r, uint8_t on) {
     finished(Kind::Competence, c, r, on);
     return r;
   }
-  const Id first = firstOfNode(j);
+  const Id first = plan_.nodeFirst(j);
   const Id end = endCEOfNode(c, j);
   const bool orMode = isOr(c);
   const Id p = cePriority(ce);

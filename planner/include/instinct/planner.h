@@ -540,7 +540,7 @@ class Planner {
     bool ok = true;
     auto problem = [&](ProblemCode c, Kind k, Id i, uint8_t field, uint16_t ref) {
       cfg_.problems(Problem{c, k, engine_.plan_.idOf(k, i), field, ref});
-      if (!IdsInUse<Id>::kKept) ok = false;  // 8-bit: link() found the problem
+      ok = false;
     };
     const Elem nodes = static_cast<Elem>(engine_.plan_.nodes());
     if (engine_.plan_.n(Kind::Drive) == 0) {
